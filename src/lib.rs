@@ -1,0 +1,20 @@
+//! catcher — rotor-drop simulation for auxiliary (catcher) bearings of machines
+//! on active magnetic bearings, and the design tools built on it.
+//!
+//! Layers, bottom up (dependencies point down):
+//! - [`model`]: the physical parts — rotor elements, contact laws, auxiliary
+//!   bearings, supports — data plus their equations;
+//! - [`sim`]: state assembly and time integration; it drives components through
+//!   one trait and knows no particular bearing;
+//! - [`analysis`]: linear analyses of the rotor (modes, Campbell data);
+//! - [`case`]: the TOML case file, its validation and the build of a model;
+//! - [`report`]: plots and exports drawn from results.
+//!
+//! Equation numbers in doc comments refer to the dissertation in
+//! `shared/seeds` (chapter II rotor–AB model unless stated otherwise).
+
+pub mod analysis;
+pub mod case;
+pub mod model;
+pub mod report;
+pub mod sim;

@@ -1,0 +1,75 @@
+//! The one contract through which nonlinear parts (auxiliary bearings, later
+//! thermal networks) plug into the drop simulator.
+//!
+//! A component touches the rotor at one node. The simulator hands it the
+//! node's motion and the spin speed, plus the component's own slice of the
+//! state vector; the component returns its state rates and the load it puts
+//! on the rotor. The simulator never knows which bearing it integrates.
+
+/// Motion of the rotor where a component touches it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RotorPort {
+    /// Node displacement `[y, z]`, m.
+    pub position: [f64; 2],
+    /// Node velocity `[ẏ, ż]`, m/s.
+    pub velocity: [f64; 2],
+    /// Rotor spin speed Ω, rad/s.
+    pub spin_speed: f64,
+}
+
+/// Load a component puts on the rotor.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PortLoad {
+    /// Force on the node `[F_y, F_z]`, N.
+    pub force: [f64; 2],
+    /// Torque about the spin axis, N·m (eq. 21).
+    pub spin_torque: f64,
+}
+
+/// What a bearing reports about its contact at one instant (for results).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactReport {
+    /// Normal contact force on the shaft, N (0 when apart).
+    pub normal_force: f64,
+    /// Radial penetration beyond the clearance, m (negative: the gap).
+    pub penetration: f64,
+    /// Shaft position relative to the race centre `[y, z]`, m.
+    pub relative_position: [f64; 2],
+    /// Race (bearing ring) displacement `[y, z]`, m.
+    pub race_position: [f64; 2],
+    /// Race spin speed, rad/s.
+    pub race_speed: f64,
+    /// Surface speed of the shaft from its spin, Ω R_r, m/s.
+    pub shaft_surface_speed: f64,
+    /// Surface speed of the race bore from its spin, ω R_b, m/s.
+    pub race_surface_speed: f64,
+    /// Slip velocity of the shaft surface over the race at the contact, m/s.
+    pub slip_velocity: f64,
+    /// Frictional power dissipated at the contact, W (eq. 32).
+    pub friction_power: f64,
+}
+
+/// The component contract.
+pub trait Component {
+    /// Name given in the case (e.g. `left`).
+    fn name(&self) -> &str;
+    /// Rotor node the component acts on.
+    fn node(&self) -> usize;
+    /// Radial clearance between shaft and race, m.
+    fn clearance(&self) -> f64;
+    /// Number of states the component owns.
+    fn n_states(&self) -> usize;
+    /// States at the instant of the drop (t = 0).
+    fn initial_state(&self, x: &mut [f64]);
+    /// Typical magnitude of each state, for error control.
+    fn state_scales(&self, scale: &mut [f64]);
+    /// Writes the state rates into `dx` and returns the load on the rotor.
+    fn rhs(&self, port: &RotorPort, x: &[f64], dx: &mut [f64]) -> PortLoad;
+    /// Signed contact gap, m: positive while apart. The integrator does not
+    /// step through the instant it changes sign.
+    fn gap(&self, port: &RotorPort, x: &[f64]) -> f64;
+    /// The contact quantities results are made of.
+    fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport;
+    /// Mechanical energy stored in the component (kinetic and elastic), J.
+    fn energy(&self, port: &RotorPort, x: &[f64]) -> f64;
+}

@@ -1,0 +1,12 @@
+//! The physical parts of a rotor–auxiliary-bearing system: data plus equations.
+
+pub mod amb;
+pub mod bearing;
+pub mod component;
+pub mod contact;
+pub mod material;
+pub mod rotor;
+pub mod support;
+
+/// Standard gravity, m/s².
+pub const STANDARD_GRAVITY: f64 = 9.806_65;

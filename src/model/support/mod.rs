@@ -1,0 +1,70 @@
+//! Supports of the bearing's outer ring (race) to the housing.
+//!
+//! A support is a component of its own: it turns the race's displacement and
+//! velocity into a force on the race, and may carry internal states (an
+//! O-ring's relaxation states, a squeeze film) that the simulator integrates
+//! with the rest. A new damper is a new file here plus one arm of [`Support`].
+
+mod linear_mount;
+
+pub use linear_mount::LinearMount;
+
+/// The contract every support meets.
+pub trait SupportLaw {
+    /// Number of internal states.
+    fn n_states(&self) -> usize {
+        0
+    }
+    /// Internal states at the start of a drop (race centred, at rest).
+    fn initial_state(&self, _x: &mut [f64]) {}
+    /// Typical magnitude of each internal state, for error control.
+    fn state_scales(&self, _scale: &mut [f64]) {}
+    /// Force of the housing on the race, N, for race displacement `u` (m) and
+    /// velocity `v` (m/s); writes the internal state rates into `dx`.
+    fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> [f64; 2];
+    /// Energy stored in the support, J (for conservation checks).
+    fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64;
+}
+
+/// The supports catcher knows, dispatched statically.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Support {
+    /// Race fitted in the housing: the housing's own stiffness and damping.
+    Fixed(LinearMount),
+    /// Race on a spring–damper, e.g. a squirrel cage.
+    Spring(LinearMount),
+}
+
+impl Support {
+    fn law(&self) -> &dyn SupportLaw {
+        match self {
+            Support::Fixed(m) | Support::Spring(m) => m,
+        }
+    }
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Support::Fixed(_) => "fixed",
+            Support::Spring(_) => "spring",
+        }
+    }
+}
+
+impl SupportLaw for Support {
+    fn n_states(&self) -> usize {
+        self.law().n_states()
+    }
+    fn initial_state(&self, x: &mut [f64]) {
+        self.law().initial_state(x)
+    }
+    fn state_scales(&self, scale: &mut [f64]) {
+        self.law().state_scales(scale)
+    }
+    fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> [f64; 2] {
+        match self {
+            Support::Fixed(m) | Support::Spring(m) => m.evaluate(u, v, x, dx),
+        }
+    }
+    fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64 {
+        self.law().potential_energy(u, x)
+    }
+}

@@ -1,0 +1,348 @@
+//! Runs a drop event: assembles the system, integrates it, and records the
+//! drop's results and a decimated history as it goes.
+
+use std::time::Instant;
+
+use crate::model::component::{Component, ContactReport};
+
+use super::dopri5::Dopri5;
+use super::drop_system::{DropModel, DropSystem};
+use super::ode::{Control, IntegrationError, IntegrationStats, Step, StepObserver};
+use super::rk4::Rk4;
+use super::summary::{AmbSummary, BearingSummary, DropStatus, DropSummary};
+use super::whirl::{BackwardWhirlDetector, CONTACT_BAND, turned_angle};
+
+const RAD_S_TO_RPM: f64 = 60.0 / (2.0 * std::f64::consts::PI);
+
+/// Which integrator advances the drop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    Dopri5(Dopri5),
+    Rk4(Rk4),
+}
+
+/// How to run a drop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverSettings {
+    pub integrator: Integrator,
+    /// Keep rotor modes up to this frequency, Hz (`None`: the full model).
+    pub modal_cutoff_hz: Option<f64>,
+    /// Simulated span after the AMB lets go, s.
+    pub duration: f64,
+    /// Rate of the recorded history, Hz.
+    pub sample_rate_hz: f64,
+}
+
+/// One row of the recorded history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HistoryRecord {
+    pub t: f64,
+    /// Rotor spin speed, rad/s.
+    pub rotor_speed: f64,
+    /// Shaft position at each bearing node (relative to the housing), m.
+    pub shaft_position: Vec<[f64; 2]>,
+    pub contact: Vec<ContactReport>,
+    /// Whirl frequency at each bearing over the last sample interval, Hz (eq. 113).
+    pub whirl_hz: Vec<f64>,
+    /// Deflection ratio at each AMB, eq. (79).
+    pub deflection_ratio: Vec<f64>,
+}
+
+/// Everything a drop produces.
+#[derive(Debug, Clone)]
+pub struct DropResult {
+    pub summary: DropSummary,
+    pub history: Vec<HistoryRecord>,
+}
+
+/// Simulates a drop. `progress` is called now and then with the simulated time.
+pub fn simulate_drop(
+    case_name: &str,
+    model: DropModel,
+    settings: &SolverSettings,
+    progress: &mut dyn FnMut(f64),
+) -> DropResult {
+    let system = DropSystem::new(model, settings.modal_cutoff_hz);
+    let y0 = system.initial_state();
+    let mut recorder = Recorder::new(&system, settings, progress);
+    recorder.record_sample(0.0, &y0);
+    let started = Instant::now();
+    let outcome = match settings.integrator {
+        Integrator::Dopri5(d) => d.integrate(&system, 0.0, &y0, settings.duration, &mut recorder),
+        Integrator::Rk4(r) => r.integrate(&system, 0.0, &y0, settings.duration, &mut recorder),
+    };
+    let wall = started.elapsed().as_secs_f64();
+    let name = match settings.integrator {
+        Integrator::Dopri5(_) => "dopri5",
+        Integrator::Rk4(_) => "rk4",
+    };
+    recorder.finish(case_name, name, outcome, wall)
+}
+
+struct BearingTrack {
+    peak_force: f64,
+    max_penetration: f64,
+    first_contact: Option<f64>,
+    spin_up: Option<f64>,
+    whirl: BackwardWhirlDetector,
+    min_whirl_hz: f64,
+    max_whirl_hz: f64,
+    friction_energy: f64,
+    last_friction_power: f64,
+    sample_position: [f64; 2],
+    sample_in_contact: bool,
+}
+
+struct Recorder<'a> {
+    system: &'a DropSystem,
+    bearings: Vec<BearingTrack>,
+    amb_max_disp: Vec<f64>,
+    amb_catcher_clearance: Vec<f64>,
+    history: Vec<HistoryRecord>,
+    sample_dt: f64,
+    next_sample: f64,
+    scratch: Vec<f64>,
+    last_y: Vec<f64>,
+    diverged: Option<String>,
+    progress: &'a mut dyn FnMut(f64),
+    steps: u64,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(system: &'a DropSystem, settings: &SolverSettings, progress: &'a mut dyn FnMut(f64)) -> Self {
+        let model = &system.model;
+        let positions = model.rotor.node_positions();
+        // Each AMB's deflection ratio refers to the clearance of the nearest auxiliary bearing.
+        let amb_catcher_clearance = model
+            .ambs
+            .iter()
+            .map(|a| {
+                model
+                    .bearings
+                    .iter()
+                    .min_by(|p, q| {
+                        let dp = (positions[p.node()] - positions[a.node]).abs();
+                        let dq = (positions[q.node()] - positions[a.node]).abs();
+                        dp.total_cmp(&dq)
+                    })
+                    .map_or(0.0, |b| b.clearance())
+            })
+            .collect();
+        let bearings = model
+            .bearings
+            .iter()
+            .map(|_| BearingTrack {
+                peak_force: 0.0,
+                max_penetration: f64::NEG_INFINITY,
+                first_contact: None,
+                spin_up: None,
+                whirl: BackwardWhirlDetector::default(),
+                min_whirl_hz: 0.0,
+                max_whirl_hz: 0.0,
+                friction_energy: 0.0,
+                last_friction_power: 0.0,
+                sample_position: [0.0, 0.0],
+                sample_in_contact: false,
+            })
+            .collect();
+        Self {
+            system,
+            bearings,
+            amb_max_disp: vec![0.0; model.ambs.len()],
+            amb_catcher_clearance,
+            history: Vec::new(),
+            sample_dt: 1.0 / settings.sample_rate_hz,
+            next_sample: 0.0,
+            scratch: vec![0.0; system_dim(system)],
+            last_y: system.initial_state(),
+            diverged: None,
+            progress,
+            steps: 0,
+        }
+    }
+
+    /// Tracks the drop's extreme values at an accepted step end.
+    fn track(&mut self, t0: f64, t: f64, y: &[f64]) {
+        for (i, track) in self.bearings.iter_mut().enumerate() {
+            let c = self.system.model.bearings[i].clearance();
+            let report = self.system.bearing_report(y, i);
+            let port = self.system.bearing_port(y, i);
+            track.peak_force = track.peak_force.max(report.normal_force);
+            track.max_penetration = track.max_penetration.max(report.penetration);
+            if report.normal_force > 0.0 && track.first_contact.is_none() {
+                track.first_contact = Some(t);
+            }
+            if let (Some(_), None) = (track.first_contact, track.spin_up) {
+                let shaft = report.shaft_surface_speed;
+                if shaft.abs() > 0.0 && (shaft - report.race_surface_speed).abs() <= 0.05 * shaft.abs() {
+                    track.spin_up = Some(t - track.first_contact.unwrap());
+                }
+            }
+            track.friction_energy += 0.5 * (track.last_friction_power + report.friction_power) * (t - t0);
+            track.last_friction_power = report.friction_power;
+            track.whirl.update(t, port.position, report.penetration > -CONTACT_BAND * c);
+            if report.penetration > c {
+                self.diverged = Some(format!(
+                    "bearing '{}': shaft penetrated the race by {:.3e} m, more than the clearance",
+                    self.system.model.bearings[i].name(),
+                    report.penetration
+                ));
+            }
+        }
+        for i in 0..self.amb_max_disp.len() {
+            let p = self.system.amb_displacement(y, i);
+            self.amb_max_disp[i] = self.amb_max_disp[i].max(p[0].hypot(p[1]));
+        }
+    }
+
+    fn record_sample(&mut self, t: f64, y: &[f64]) {
+        let sys = self.system;
+        let n_b = sys.model.bearings.len();
+        let mut shaft_position = Vec::with_capacity(n_b);
+        let mut contact = Vec::with_capacity(n_b);
+        let mut whirl_hz = Vec::with_capacity(n_b);
+        for i in 0..n_b {
+            let c = sys.model.bearings[i].clearance();
+            let port = sys.bearing_port(y, i);
+            let report = sys.bearing_report(y, i);
+            let track = &mut self.bearings[i];
+            let in_contact = report.penetration > -CONTACT_BAND * c;
+            let rate = if self.history.is_empty() {
+                0.0
+            } else {
+                turned_angle(track.sample_position, port.position) / self.sample_dt
+            };
+            let hz = rate / (2.0 * std::f64::consts::PI);
+            if in_contact && track.sample_in_contact {
+                track.min_whirl_hz = track.min_whirl_hz.min(hz);
+                track.max_whirl_hz = track.max_whirl_hz.max(hz);
+            }
+            track.sample_position = port.position;
+            track.sample_in_contact = in_contact;
+            shaft_position.push(port.position);
+            contact.push(report);
+            whirl_hz.push(hz);
+        }
+        let deflection_ratio = (0..sys.model.ambs.len())
+            .map(|i| {
+                let p = sys.amb_displacement(y, i);
+                sys.model.ambs[i].deflection_ratio(p[0].hypot(p[1]), self.amb_catcher_clearance[i])
+            })
+            .collect();
+        self.history.push(HistoryRecord {
+            t,
+            rotor_speed: sys.spin_speed(y),
+            shaft_position,
+            contact,
+            whirl_hz,
+            deflection_ratio,
+        });
+        self.next_sample = t + self.sample_dt;
+    }
+
+    fn finish(
+        mut self,
+        case: &str,
+        integrator: &str,
+        outcome: Result<IntegrationStats, IntegrationError>,
+        wall: f64,
+    ) -> DropResult {
+        let (stats, error) = match outcome {
+            Ok(s) => (s, self.diverged.clone()),
+            Err(e) => (e.stats(), Some(e.to_string())),
+        };
+        let status = if error.is_some() { DropStatus::Diverged } else { DropStatus::Completed };
+        let sys = self.system;
+        let y = &self.last_y;
+        let mut bearings = Vec::new();
+        for (i, track) in self.bearings.iter_mut().enumerate() {
+            track.whirl.finish();
+            let b = &sys.model.bearings[i];
+            let report = sys.bearing_report(y, i);
+            bearings.push(BearingSummary {
+                name: b.name().to_string(),
+                node: b.node(),
+                clearance_m: b.clearance(),
+                peak_contact_force_n: track.peak_force,
+                max_penetration_m: track.max_penetration,
+                first_contact_time_s: track.first_contact,
+                backward_whirl: track.whirl.occurred(),
+                backward_whirl_duration_s: track.whirl.duration,
+                min_whirl_frequency_hz: track.min_whirl_hz,
+                max_whirl_frequency_hz: track.max_whirl_hz,
+                race_spin_up_time_s: track.spin_up,
+                final_race_speed_rpm: report.race_speed * RAD_S_TO_RPM,
+                friction_energy_j: track.friction_energy,
+            });
+        }
+        let ambs: Vec<AmbSummary> = sys
+            .model
+            .ambs
+            .iter()
+            .enumerate()
+            .map(|(i, a)| AmbSummary {
+                node: a.node,
+                clearance_m: a.clearance,
+                max_displacement_m: self.amb_max_disp[i],
+                max_deflection_ratio: a.deflection_ratio(self.amb_max_disp[i], self.amb_catcher_clearance[i]),
+            })
+            .collect();
+        let fold = |f: &dyn Fn(&BearingSummary) -> f64, init: f64, pick: fn(f64, f64) -> f64| {
+            bearings.iter().map(f).fold(init, pick)
+        };
+        let freqs = sys.basis.frequencies_hz();
+        let summary = DropSummary {
+            case: case.to_string(),
+            status,
+            error,
+            drop_speed_rpm: sys.model.drop_speed * RAD_S_TO_RPM,
+            final_rotor_speed_rpm: sys.spin_speed(y) * RAD_S_TO_RPM,
+            peak_contact_force_n: fold(&|b| b.peak_contact_force_n, 0.0, f64::max),
+            max_penetration_m: fold(&|b| b.max_penetration_m, f64::NEG_INFINITY, f64::max),
+            max_deflection_ratio: ambs.iter().map(|a| a.max_deflection_ratio).fold(f64::NEG_INFINITY, f64::max),
+            backward_whirl: bearings.iter().any(|b| b.backward_whirl),
+            backward_whirl_duration_s: fold(&|b| b.backward_whirl_duration_s, 0.0, f64::max),
+            min_whirl_frequency_hz: fold(&|b| b.min_whirl_frequency_hz, 0.0, f64::min),
+            race_spin_up_time_s: bearings
+                .iter()
+                .map(|b| b.race_spin_up_time_s)
+                .try_fold(0.0_f64, |acc, t| t.map(|t| acc.max(t))),
+            simulated_time_s: stats.t_end,
+            integrator: integrator.to_string(),
+            steps: stats.steps,
+            rejected_steps: stats.rejected_steps,
+            onset_retries: stats.onset_retries,
+            rhs_evaluations: stats.rhs_evaluations,
+            wall_time_s: wall,
+            modes_kept: sys.n_modes(),
+            highest_mode_hz: freqs.last().copied().unwrap_or(0.0),
+            bearings,
+            ambs,
+        };
+        DropResult { summary, history: self.history }
+    }
+}
+
+fn system_dim(s: &DropSystem) -> usize {
+    use super::ode::OdeSystem;
+    s.dim()
+}
+
+impl StepObserver for Recorder<'_> {
+    fn observe(&mut self, step: &Step) -> Control {
+        self.track(step.t0, step.t1, step.y1);
+        while self.next_sample <= step.t1 + 1e-12 {
+            let t = self.next_sample;
+            let mut y = std::mem::take(&mut self.scratch);
+            step.interpolate(t, &mut y);
+            self.record_sample(t, &y);
+            self.scratch = y;
+        }
+        self.last_y.copy_from_slice(step.y1);
+        self.steps += 1;
+        if self.steps % 500 == 0 {
+            (self.progress)(step.t1);
+        }
+        if self.diverged.is_some() { Control::Stop } else { Control::Continue }
+    }
+}

@@ -1,0 +1,274 @@
+//! State assembly of a rotor drop: the rotor in modal coordinates, its spin,
+//! and every component's own states, in one vector the integrators advance.
+//!
+//! Layout: `[η (m), η̇ (m), Ω, φ, component states…]`, where η are the modal
+//! coordinates, Ω the spin speed and φ the spin angle. Each right-hand-side
+//! evaluation runs the same short list of stages:
+//! 1. **ports** — read the rotor's motion at each component's node from η, η̇;
+//! 2. **components** — each writes its state rates and returns its load on the rotor;
+//! 3. **spin** — friction torques slow the rotor, `J_p Ω̇ = Σ T` (eq. 21);
+//! 4. **external loads** — AMB forces of a partial drop, imbalance, gravity;
+//! 5. **rotor** — `η̈ = Φᵀ F − (α_M I + α_K Λ) η̇ − Ω Gₘ η̇ − Λ η` (eq. 28 in modal form).
+
+use nalgebra::DMatrix;
+
+use crate::model::amb::MagneticBearing;
+use crate::model::bearing::AuxBearing;
+use crate::model::component::{Component, ContactReport, RotorPort};
+use crate::model::rotor::{Dof, Imbalance, RayleighDamping, Rotor, dof_index};
+
+use super::modal_basis::ModalBasis;
+use super::ode::OdeSystem;
+
+/// Everything that defines a drop, in SI.
+#[derive(Debug, Clone)]
+pub struct DropModel {
+    pub rotor: Rotor,
+    pub bearings: Vec<AuxBearing>,
+    pub ambs: Vec<MagneticBearing>,
+    pub imbalances: Vec<Imbalance>,
+    /// Gravity, m/s² (acts along −z).
+    pub gravity: f64,
+    /// Spin speed at the instant of the drop, rad/s.
+    pub drop_speed: f64,
+}
+
+/// How the rotor reads one node: rows of Φ for y and z.
+#[derive(Debug, Clone)]
+struct NodeReader {
+    y: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl NodeReader {
+    fn new(basis: &ModalBasis, node: usize) -> Self {
+        Self { y: basis.row(dof_index(node, Dof::Y)), z: basis.row(dof_index(node, Dof::Z)) }
+    }
+    #[inline]
+    fn read(&self, eta: &[f64]) -> [f64; 2] {
+        let mut p = [0.0, 0.0];
+        for j in 0..eta.len() {
+            p[0] += self.y[j] * eta[j];
+            p[1] += self.z[j] * eta[j];
+        }
+        p
+    }
+    /// Adds the modal force of a nodal force: `Φ_rowsᵀ F`.
+    #[inline]
+    fn load(&self, force: [f64; 2], modal: &mut [f64]) {
+        for j in 0..modal.len() {
+            modal[j] += self.y[j] * force[0] + self.z[j] * force[1];
+        }
+    }
+}
+
+/// A drop assembled for integration.
+#[derive(Debug, Clone)]
+pub struct DropSystem {
+    pub model: DropModel,
+    pub basis: ModalBasis,
+    n_modes: usize,
+    damping: Vec<f64>,
+    gyroscopic: DMatrix<f64>,
+    gravity_load: Vec<f64>,
+    polar_inertia: f64,
+    bearing_readers: Vec<NodeReader>,
+    bearing_offsets: Vec<usize>,
+    amb_readers: Vec<NodeReader>,
+    imbalance_readers: Vec<NodeReader>,
+    dim: usize,
+}
+
+impl DropSystem {
+    /// Assembles a drop with the free–free modes up to `modal_cutoff_hz` (all when `None`).
+    pub fn new(model: DropModel, modal_cutoff_hz: Option<f64>) -> Self {
+        let basis = ModalBasis::of_rotor(&model.rotor, modal_cutoff_hz);
+        let matrices = model.rotor.matrices();
+        let m = basis.n_modes();
+        let damping = modal_damping(&model.rotor.damping, &basis);
+        let gyroscopic = basis.project(&matrices.gyroscopic);
+        // Gravity: F = −g M e_z, projected.
+        let n = model.rotor.n_dof();
+        let ez = nalgebra::DVector::from_fn(n, |i, _| if i % 4 == Dof::Z as usize { 1.0 } else { 0.0 });
+        let gravity_load: Vec<f64> =
+            (basis.shapes.transpose() * (&matrices.mass * ez) * -model.gravity).iter().copied().collect();
+        let bearing_readers = model.bearings.iter().map(|b| NodeReader::new(&basis, b.node())).collect();
+        let mut bearing_offsets = Vec::new();
+        let mut offset = 2 * m + 2;
+        for b in &model.bearings {
+            bearing_offsets.push(offset);
+            offset += b.n_states();
+        }
+        let amb_readers = model.ambs.iter().map(|a| NodeReader::new(&basis, a.node)).collect();
+        let imbalance_readers = model.imbalances.iter().map(|u| NodeReader::new(&basis, u.node)).collect();
+        Self {
+            polar_inertia: model.rotor.polar_inertia(),
+            model,
+            basis,
+            n_modes: m,
+            damping,
+            gyroscopic,
+            gravity_load,
+            bearing_readers,
+            bearing_offsets,
+            amb_readers,
+            imbalance_readers,
+            dim: offset,
+        }
+    }
+
+    pub fn n_modes(&self) -> usize {
+        self.n_modes
+    }
+
+    /// State at the instant the AMB lets go: rotor centred and at rest laterally,
+    /// spinning at the drop speed; components in their initial state.
+    pub fn initial_state(&self) -> Vec<f64> {
+        let mut y = vec![0.0; self.dim];
+        y[2 * self.n_modes] = self.model.drop_speed;
+        for (b, &o) in self.model.bearings.iter().zip(&self.bearing_offsets) {
+            b.initial_state(&mut y[o..o + b.n_states()]);
+        }
+        y
+    }
+
+    /// Spin speed Ω in state `y`, rad/s.
+    pub fn spin_speed(&self, y: &[f64]) -> f64 {
+        y[2 * self.n_modes]
+    }
+
+    /// Rotor motion at bearing `i`.
+    pub fn bearing_port(&self, y: &[f64], i: usize) -> RotorPort {
+        let m = self.n_modes;
+        let r = &self.bearing_readers[i];
+        RotorPort { position: r.read(&y[..m]), velocity: r.read(&y[m..2 * m]), spin_speed: y[2 * m] }
+    }
+
+    /// States of bearing `i`.
+    pub fn bearing_states<'a>(&self, y: &'a [f64], i: usize) -> &'a [f64] {
+        let o = self.bearing_offsets[i];
+        &y[o..o + self.model.bearings[i].n_states()]
+    }
+
+    /// Contact report of bearing `i`.
+    pub fn bearing_report(&self, y: &[f64], i: usize) -> ContactReport {
+        self.model.bearings[i].report(&self.bearing_port(y, i), self.bearing_states(y, i))
+    }
+
+    /// Rotor displacement `[y, z]` at AMB `i`, m.
+    pub fn amb_displacement(&self, y: &[f64], i: usize) -> [f64; 2] {
+        self.amb_readers[i].read(&y[..self.n_modes])
+    }
+
+    /// Physical nodal displacements `X = Φ η`.
+    pub fn nodal_displacements(&self, y: &[f64]) -> Vec<f64> {
+        let eta = nalgebra::DVector::from_column_slice(&y[..self.n_modes]);
+        (&self.basis.shapes * eta).iter().copied().collect()
+    }
+
+    /// Total mechanical energy: rotor kinetic (lateral and spin), shaft strain,
+    /// gravity potential, AMB springs and every component's own energy, J.
+    pub fn energy(&self, y: &[f64]) -> f64 {
+        let m = self.n_modes;
+        let (eta, eta_dot) = (&y[..m], &y[m..2 * m]);
+        let mut e = 0.5 * self.polar_inertia * y[2 * m].powi(2);
+        for j in 0..m {
+            e += 0.5 * eta_dot[j] * eta_dot[j] + 0.5 * self.basis.omega2[j] * eta[j] * eta[j]
+                - self.gravity_load[j] * eta[j];
+        }
+        for (a, r) in self.model.ambs.iter().zip(&self.amb_readers) {
+            let p = r.read(eta);
+            e += 0.5 * a.stiffness * (p[0] * p[0] + p[1] * p[1]);
+        }
+        for (i, b) in self.model.bearings.iter().enumerate() {
+            e += b.energy(&self.bearing_port(y, i), self.bearing_states(y, i));
+        }
+        e
+    }
+}
+
+/// Rayleigh damping in modal space is diagonal: `α_M + α_K ω_j²`.
+fn modal_damping(d: &RayleighDamping, basis: &ModalBasis) -> Vec<f64> {
+    basis.omega2.iter().map(|w2| d.alpha_m + d.alpha_k * w2).collect()
+}
+
+impl OdeSystem for DropSystem {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        let m = self.n_modes;
+        let (eta, rest) = y.split_at(m);
+        let (eta_dot, rest) = rest.split_at(m);
+        let (omega, angle) = (rest[0], rest[1]);
+        let (d_eta, d_rest) = dy.split_at_mut(m);
+        let (modal_force, d_rest) = d_rest.split_at_mut(m);
+        let (d_spin, d_components) = d_rest.split_at_mut(2);
+        d_eta.copy_from_slice(eta_dot);
+        modal_force.copy_from_slice(&self.gravity_load);
+
+        // Stages 1–2: ports and components.
+        let mut spin_torque = 0.0;
+        for (i, b) in self.model.bearings.iter().enumerate() {
+            let r = &self.bearing_readers[i];
+            let port = RotorPort { position: r.read(eta), velocity: r.read(eta_dot), spin_speed: omega };
+            let o = self.bearing_offsets[i] - 2 * m - 2;
+            let ns = b.n_states();
+            let o_y = self.bearing_offsets[i];
+            let load = b.rhs(&port, &y[o_y..o_y + ns], &mut d_components[o..o + ns]);
+            r.load(load.force, modal_force);
+            spin_torque += load.spin_torque;
+        }
+
+        // Stage 3: spin, eq. (21).
+        let spin_acceleration = spin_torque / self.polar_inertia;
+        d_spin[0] = spin_acceleration;
+        d_spin[1] = omega;
+
+        // Stage 4: external loads.
+        for (a, r) in self.model.ambs.iter().zip(&self.amb_readers) {
+            if a.is_active() {
+                let (p, v) = (r.read(eta), r.read(eta_dot));
+                r.load([-a.stiffness * p[0] - a.damping * v[0], -a.stiffness * p[1] - a.damping * v[1]], modal_force);
+            }
+        }
+        for (u, r) in self.model.imbalances.iter().zip(&self.imbalance_readers) {
+            r.load(u.force(angle, omega, spin_acceleration), modal_force);
+        }
+
+        // Stage 5: rotor, eq. (28) in modal coordinates.
+        for j in 0..m {
+            let mut gyro = 0.0;
+            for (g, v) in self.gyroscopic.row(j).iter().zip(eta_dot) {
+                gyro += g * v;
+            }
+            modal_force[j] -= self.damping[j] * eta_dot[j] + omega * gyro + self.basis.omega2[j] * eta[j];
+        }
+    }
+
+    fn scales(&self) -> Vec<f64> {
+        let m = self.n_modes;
+        let clearance = self.model.bearings.iter().map(|b| b.clearance()).fold(1e-3, f64::min);
+        let eta_scale = self.model.rotor.total_mass().sqrt() * clearance;
+        let mut s = vec![0.0; self.dim];
+        s[..m].fill(eta_scale);
+        s[m..2 * m].fill(eta_scale * 1e3);
+        s[2 * m] = self.model.drop_speed.abs().max(1.0);
+        s[2 * m + 1] = 1e9; // the spin angle follows Ω; it needs no error control of its own
+        for (b, &o) in self.model.bearings.iter().zip(&self.bearing_offsets) {
+            b.state_scales(&mut s[o..o + b.n_states()]);
+        }
+        s
+    }
+
+    fn n_events(&self) -> usize {
+        self.model.bearings.len()
+    }
+
+    fn events(&self, y: &[f64], out: &mut [f64]) {
+        for (i, b) in self.model.bearings.iter().enumerate() {
+            out[i] = b.gap(&self.bearing_port(y, i), self.bearing_states(y, i)) / b.clearance();
+        }
+    }
+}

@@ -1,0 +1,21 @@
+//! State assembly and time integration of rotor drops. Nothing here knows a
+//! particular bearing: components come in through
+//! [`crate::model::component::Component`].
+
+mod dopri5;
+mod drop_run;
+mod drop_system;
+mod modal_basis;
+mod ode;
+mod rk4;
+mod summary;
+mod whirl;
+
+pub use dopri5::Dopri5;
+pub use drop_run::{DropResult, HistoryRecord, Integrator, SolverSettings, simulate_drop};
+pub use drop_system::{DropModel, DropSystem};
+pub use modal_basis::ModalBasis;
+pub use ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver};
+pub use rk4::Rk4;
+pub use summary::{AmbSummary, BearingSummary, DropStatus, DropSummary};
+pub use whirl::{BackwardWhirlDetector, whirl_rate};

@@ -1,0 +1,80 @@
+//! Results of one drop: the numbers every study stores.
+
+use serde::{Deserialize, Serialize};
+
+/// How a drop simulation ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DropStatus {
+    /// The whole requested span was simulated.
+    Completed,
+    /// The state blew up or the step size collapsed; metrics cover the span reached.
+    Diverged,
+}
+
+/// Per auxiliary bearing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BearingSummary {
+    pub name: String,
+    pub node: usize,
+    pub clearance_m: f64,
+    /// Largest normal contact force between shaft and race, N.
+    pub peak_contact_force_n: f64,
+    /// Largest radial penetration beyond the clearance, m.
+    pub max_penetration_m: f64,
+    /// First shaft–race contact, s (none if the shaft never touched).
+    pub first_contact_time_s: Option<f64>,
+    /// Whether backward whirl occurred (criterion: `sim::BackwardWhirlDetector`).
+    pub backward_whirl: bool,
+    /// Total duration of backward whirl, s.
+    pub backward_whirl_duration_s: f64,
+    /// Most negative whirl frequency while in contact, Hz (eq. 113; negative = backward).
+    pub min_whirl_frequency_hz: f64,
+    /// Largest forward whirl frequency while in contact, Hz.
+    pub max_whirl_frequency_hz: f64,
+    /// Time from first contact until the race surface reaches 95 % of the
+    /// shaft surface speed, s (none if it never does).
+    pub race_spin_up_time_s: Option<f64>,
+    pub final_race_speed_rpm: f64,
+    /// Friction energy dissipated at the shaft–race contact, J.
+    pub friction_energy_j: f64,
+}
+
+/// Per magnetic bearing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AmbSummary {
+    pub node: usize,
+    pub clearance_m: f64,
+    /// Largest radial rotor displacement at the AMB, m.
+    pub max_displacement_m: f64,
+    /// Largest deflection ratio, eq. (79); above 1 the rotor hits the AMB stator.
+    pub max_deflection_ratio: f64,
+}
+
+/// Summary of a drop (`summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DropSummary {
+    pub case: String,
+    pub status: DropStatus,
+    pub error: Option<String>,
+    pub drop_speed_rpm: f64,
+    pub final_rotor_speed_rpm: f64,
+    pub peak_contact_force_n: f64,
+    pub max_penetration_m: f64,
+    pub max_deflection_ratio: f64,
+    pub backward_whirl: bool,
+    pub backward_whirl_duration_s: f64,
+    pub min_whirl_frequency_hz: f64,
+    pub race_spin_up_time_s: Option<f64>,
+    pub simulated_time_s: f64,
+    pub integrator: String,
+    pub steps: u64,
+    pub rejected_steps: u64,
+    pub onset_retries: u64,
+    pub rhs_evaluations: u64,
+    pub wall_time_s: f64,
+    pub modes_kept: usize,
+    pub highest_mode_hz: f64,
+    pub bearings: Vec<BearingSummary>,
+    pub ambs: Vec<AmbSummary>,
+}
