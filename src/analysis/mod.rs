@@ -1,1 +1,5 @@
-pub mod campbell;
+//! Linear analyses of the rotor on its linear supports.
+
+mod campbell;
+
+pub use campbell::{CampbellPoint, Mode, Whirl, campbell, critical_speeds};

@@ -1,1 +1,21 @@
+//! Plots and exports drawn from results. Nothing here computes physics.
 
+mod drop_plots;
+mod history_csv;
+
+pub use drop_plots::write_drop_plots;
+pub use history_csv::write_history_csv;
+
+use std::path::Path;
+
+use crate::case::BuiltCase;
+use crate::sim::DropResult;
+
+/// Writes `summary.json`, `history.csv` and the SVG plots of a drop into `dir`.
+pub fn write_drop(dir: &Path, case: &BuiltCase, result: &DropResult) -> std::io::Result<()> {
+    let json = serde_json::to_string_pretty(&result.summary).map_err(std::io::Error::other)?;
+    std::fs::write(dir.join("summary.json"), json + "\n")?;
+    write_history_csv(&dir.join("history.csv"), case, &result.history)?;
+    write_drop_plots(dir, case, &result.history).map_err(|e| std::io::Error::other(e.to_string()))?;
+    Ok(())
+}

@@ -1,0 +1,333 @@
+//! The case file as written: serde structs with unit-suffixed fields and
+//! documented defaults. Unknown keys are errors.
+
+use serde::{Deserialize, Serialize};
+
+/// A drop case (`studies/cases/*.toml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    #[serde(default)]
+    pub case: CaseInfo,
+    pub rotor: RotorSpec,
+    /// Magnetic bearings (`[[amb]]`).
+    #[serde(default)]
+    pub amb: Vec<AmbSpec>,
+    /// Auxiliary bearings (`[[bearing]]`).
+    #[serde(default)]
+    pub bearing: Vec<BearingSpec>,
+    pub drop: DropSpec,
+    #[serde(default)]
+    pub solver: SolverSpec,
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseInfo {
+    /// Case name; defaults to the file name.
+    pub name: Option<String>,
+    #[serde(default)]
+    pub description: String,
+}
+
+/// Shaft material, elements, disks, supports for linear analysis, imbalance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorSpec {
+    /// Young's modulus, Pa.
+    pub e_pa: f64,
+    /// Shear modulus, Pa (give this or `nu`).
+    pub g_pa: Option<f64>,
+    /// Poisson's ratio (give this or `g_pa`).
+    pub nu: Option<f64>,
+    pub density_kg_m3: f64,
+    /// Timoshenko shear coefficient; default: Cowper's for a hollow circle.
+    pub shear_coefficient: Option<f64>,
+    /// Proportional damping, eqs. (86)–(87); default none.
+    pub damping: Option<DampingSpec>,
+    pub element: Vec<ElementSpec>,
+    #[serde(default)]
+    pub disk: Vec<DiskSpec>,
+    /// Linear supports for `catcher modes`; they do not act in a drop.
+    #[serde(default)]
+    pub support: Vec<LinearSupportSpec>,
+    #[serde(default)]
+    pub imbalance: Vec<ImbalanceSpec>,
+}
+
+/// Either damping ratios at two frequencies (eq. 87) or the coefficients.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingSpec {
+    /// Damping ratio at both frequencies of `frequencies_hz`.
+    pub zeta: Option<f64>,
+    pub frequencies_hz: Option<[f64; 2]>,
+    /// Mass-proportional coefficient α_M, 1/s.
+    pub alpha_m_per_s: Option<f64>,
+    /// Stiffness-proportional coefficient α_K, s.
+    pub alpha_k_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ElementSpec {
+    pub length_mm: f64,
+    pub od_mm: f64,
+    #[serde(default)]
+    pub id_mm: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiskSpec {
+    pub node: usize,
+    pub mass_kg: f64,
+    pub ip_kg_m2: f64,
+    pub id_kg_m2: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearSupportSpec {
+    pub node: usize,
+    pub k_n_per_m: f64,
+    #[serde(default)]
+    pub c_ns_per_m: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImbalanceSpec {
+    pub node: usize,
+    /// Imbalance U = m·e, kg·m.
+    pub amount_kg_m: f64,
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// A magnetic bearing: clearance for eq. (79), optional linear force (partial drop).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AmbSpec {
+    pub node: usize,
+    pub clearance_mm: f64,
+    /// Stiffness still acting during the drop, N/m; default 0 (AMB failed).
+    #[serde(default)]
+    pub k_n_per_m: f64,
+    #[serde(default)]
+    pub c_ns_per_m: f64,
+}
+
+/// An auxiliary bearing; `type` selects the model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum BearingSpec {
+    Ring(RingSpec),
+}
+
+impl BearingSpec {
+    pub fn name(&self) -> &str {
+        match self {
+            BearingSpec::Ring(r) => &r.name,
+        }
+    }
+}
+
+/// Lumped rigid-race bearing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RingSpec {
+    pub name: String,
+    pub node: usize,
+    /// Radial clearance between shaft and race bore, mm.
+    pub clearance_mm: f64,
+    /// Contact (race) width, mm.
+    pub width_mm: f64,
+    /// Race radial mass, kg.
+    pub mass_kg: f64,
+    /// Race spin inertia, kg·m².
+    pub spin_inertia_kg_m2: f64,
+    /// Race material; default steel (2.08e11 Pa, ν 0.3).
+    #[serde(default = "steel_e")]
+    pub e_pa: f64,
+    #[serde(default = "steel_nu")]
+    pub nu: f64,
+    /// Hunt–Crossley contact damping β of eq. (22), s/m.
+    #[serde(default = "default_contact_damping")]
+    pub contact_damping_s_per_m: f64,
+    pub friction: FrictionSpec,
+    /// Race drag torque; default none.
+    pub drag: Option<DragSpec>,
+    pub support: SupportSpec,
+}
+
+/// Stribeck friction, eq. (25).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSpec {
+    pub mu_static: f64,
+    pub mu_dynamic: f64,
+    /// ε_f, s/m; default 1e4 (Fig. 8).
+    #[serde(default = "default_epsilon_f")]
+    pub epsilon_f_s_per_m: f64,
+    /// δ_f, s/m; default 1 (Fig. 8).
+    #[serde(default = "default_delta_f")]
+    pub delta_f_s_per_m: f64,
+}
+
+/// Palmgren drag torque of the rotating ring.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragSpec {
+    pub pitch_diameter_mm: f64,
+    /// Lubrication factor f0; default 2 (grease-lubricated deep-groove ball bearing).
+    #[serde(default = "default_f0")]
+    pub f0: f64,
+    /// Load factor f1; default 5e-4.
+    #[serde(default = "default_f1")]
+    pub f1: f64,
+    /// Lubricant viscosity, cSt; default 20.
+    #[serde(default = "default_viscosity")]
+    pub viscosity_cst: f64,
+}
+
+/// Support of the race; `type` selects it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SupportSpec {
+    /// Race in the housing: housing stiffness, default 1e9 N/m, damping default 1e3 N·s/m.
+    Fixed {
+        #[serde(default = "default_housing_k")]
+        stiffness_n_per_m: f64,
+        #[serde(default = "default_housing_c")]
+        damping_ns_per_m: f64,
+    },
+    /// Race on a spring–damper (e.g. a squirrel cage, 5e8 N/m).
+    Spring {
+        stiffness_n_per_m: f64,
+        #[serde(default)]
+        damping_ns_per_m: f64,
+    },
+}
+
+/// The drop event.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DropSpec {
+    /// Spin speed when the AMB lets go, rpm.
+    pub speed_rpm: f64,
+    /// Simulated span, s.
+    pub duration_s: f64,
+    #[serde(default = "default_gravity")]
+    pub gravity_m_s2: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    #[default]
+    Dopri5,
+    Rk4,
+}
+
+/// Integrator settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    #[serde(default)]
+    pub method: Method,
+    /// Relative error tolerance of DOPRI5 (absolute: tolerance × state scale).
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    /// Largest DOPRI5 step, s.
+    #[serde(default = "default_max_step")]
+    pub max_step_s: f64,
+    /// RK4 step, s.
+    #[serde(default = "default_rk4_step")]
+    pub rk4_step_s: f64,
+    /// Keep free–free rotor modes up to this frequency, Hz.
+    #[serde(default = "default_cutoff")]
+    pub modal_cutoff_hz: f64,
+    /// Integrate every rotor mode (no reduction).
+    #[serde(default)]
+    pub full_model: bool,
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        Self {
+            method: Method::Dopri5,
+            tolerance: default_tolerance(),
+            max_step_s: default_max_step(),
+            rk4_step_s: default_rk4_step(),
+            modal_cutoff_hz: default_cutoff(),
+            full_model: false,
+        }
+    }
+}
+
+/// What is recorded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// History rate, Hz; default 10 kHz.
+    #[serde(default = "default_sample_rate")]
+    pub sample_rate_hz: f64,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self { sample_rate_hz: default_sample_rate() }
+    }
+}
+
+fn steel_e() -> f64 {
+    2.08e11
+}
+fn steel_nu() -> f64 {
+    0.3
+}
+fn default_contact_damping() -> f64 {
+    0.2
+}
+fn default_epsilon_f() -> f64 {
+    1e4
+}
+fn default_delta_f() -> f64 {
+    1.0
+}
+fn default_f0() -> f64 {
+    2.0
+}
+fn default_f1() -> f64 {
+    5e-4
+}
+fn default_viscosity() -> f64 {
+    20.0
+}
+fn default_housing_k() -> f64 {
+    1e9
+}
+fn default_housing_c() -> f64 {
+    1e3
+}
+fn default_gravity() -> f64 {
+    crate::model::STANDARD_GRAVITY
+}
+fn default_tolerance() -> f64 {
+    1e-6
+}
+fn default_max_step() -> f64 {
+    5e-5
+}
+fn default_rk4_step() -> f64 {
+    2e-6
+}
+fn default_cutoff() -> f64 {
+    5000.0
+}
+fn default_sample_rate() -> f64 {
+    1e4
+}

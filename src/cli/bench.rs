@@ -1,0 +1,80 @@
+//! `catcher bench [CASE] [--duration-s T]`: wall time per simulated second,
+//! steps and RHS evaluations per simulated second, and the cost of one RHS.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use catcher::case::Override;
+use catcher::sim::{DropSystem, OdeSystem, simulate_drop};
+
+use super::UsageError;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Case to measure.
+    #[arg(default_value = "studies/cases/ring-fixed-mu035.toml")]
+    pub case: PathBuf,
+    /// Simulated span, s (default: the case's duration).
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Override case fields, as for `simulate`.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub overrides: Vec<String>,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let mut overrides: Vec<Override> = a.overrides.iter().map(|s| s.parse()).collect::<Result<_, _>>()?;
+    if let Some(d) = a.duration_s {
+        if !(d > 0.0) {
+            return Err(UsageError(format!("--duration-s must be > 0, got {d}")).into());
+        }
+        overrides.push(Override::new("drop.duration_s", toml::Value::Float(d)));
+    }
+    let case = catcher::case::load(&a.case, &overrides)?;
+
+    // Cost of one right-hand side, measured in isolation on the initial state.
+    let system = DropSystem::new(case.model.clone(), case.settings.modal_cutoff_hz);
+    let y = system.initial_state();
+    let mut dy = vec![0.0; system.dim()];
+    let n_rhs = 200_000;
+    let t0 = Instant::now();
+    for i in 0..n_rhs {
+        system.rhs(i as f64 * 1e-9, std::hint::black_box(&y), &mut dy);
+        std::hint::black_box(&dy);
+    }
+    let rhs_ns = t0.elapsed().as_secs_f64() / n_rhs as f64 * 1e9;
+
+    let result = simulate_drop(&case.name, case.model.clone(), &case.settings, &mut |_| {});
+    let s = &result.summary;
+    let per_s = |v: f64| v / s.simulated_time_s;
+    let figures = serde_json::json!({
+        "case": s.case,
+        "integrator": s.integrator,
+        "modes_kept": s.modes_kept,
+        "states": system.dim(),
+        "simulated_time_s": s.simulated_time_s,
+        "wall_time_s": s.wall_time_s,
+        "wall_s_per_simulated_s": per_s(s.wall_time_s),
+        "steps_per_simulated_s": per_s(s.steps as f64),
+        "rhs_evaluations_per_simulated_s": per_s(s.rhs_evaluations as f64),
+        "rhs_time_ns": rhs_ns,
+        "rhs_share_of_wall": s.rhs_evaluations as f64 * rhs_ns * 1e-9 / s.wall_time_s,
+        "status": s.status,
+    });
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&figures)?);
+    } else {
+        println!("case                      {}", s.case);
+        println!("integrator                {} ({} rotor modes, {} states)", s.integrator, s.modes_kept, system.dim());
+        println!("simulated                 {:.4} s in {:.3} s wall", s.simulated_time_s, s.wall_time_s);
+        println!("wall per simulated second {:.3} s", per_s(s.wall_time_s));
+        println!("steps per simulated s     {:.0}", per_s(s.steps as f64));
+        println!("RHS evals per simulated s {:.0}", per_s(s.rhs_evaluations as f64));
+        println!("time per RHS evaluation   {rhs_ns:.0} ns");
+        println!("RHS share of wall time    {:.0} %", 100.0 * figures["rhs_share_of_wall"].as_f64().unwrap_or(0.0));
+    }
+    Ok(())
+}

@@ -1,0 +1,70 @@
+//! Subcommands. Each parses its arguments into a request and calls the library.
+
+mod bench;
+mod modes;
+mod simulate;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+use catcher::case::Override;
+
+#[derive(Parser, Debug)]
+#[command(name = "catcher", version, about = "Rotor-drop simulation and auxiliary-bearing damper design")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Simulate one rotor drop and write summary.json, history.csv and plots.
+    Simulate(simulate::Args),
+    /// Natural frequencies of the rotor on its linear supports vs spin speed.
+    Modes(modes::Args),
+    /// Measure simulation speed on a case.
+    Bench(bench::Args),
+}
+
+/// Bad command-line input (exit status 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Case file plus `--set` overrides, shared by the subcommands that read a case.
+#[derive(clap::Args, Debug)]
+pub struct CaseArgs {
+    /// Case file (TOML).
+    pub case: PathBuf,
+    /// Override a case field by dotted path, e.g. `--set bearing.friction.mu_dynamic=0.1` (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+impl CaseArgs {
+    pub fn load(&self) -> anyhow::Result<catcher::case::BuiltCase> {
+        let overrides: Vec<Override> =
+            self.overrides.iter().map(|s| s.parse()).collect::<Result<_, catcher::case::CaseError>>()?;
+        Ok(catcher::case::load(&self.case, &overrides)?)
+    }
+}
+
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Simulate(a) => simulate::run(a),
+        Command::Modes(a) => modes::run(a),
+        Command::Bench(a) => bench::run(a),
+    }
+}
+
+/// Parses a comma-separated list of numbers.
+pub fn parse_list(field: &str, text: &str) -> Result<Vec<f64>, UsageError> {
+    text.split(',')
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .map_err(|_| UsageError(format!("{field}: '{s}' is not a number (expected e.g. 0,10000,20000)")))
+        })
+        .collect()
+}
