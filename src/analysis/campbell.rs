@@ -64,8 +64,10 @@ pub fn critical_speeds(rotor: &Rotor, max_speed: f64, n_grid: usize) -> Vec<f64>
     // Forward mode k at speed s minus the spin speed; gyroscopic stiffening keeps the order.
     let gap = |s: f64, k: usize| forward(s).get(k).map(|w| w - s);
     let mut found = Vec::new();
-    let n_forward = forward(max_speed * 1e-3).len();
-    for k in 0..n_forward {
+    // Frequencies of forward modes rise with speed, so only modes below the
+    // top speed at the top speed can cross the 1X line.
+    let n_candidates = forward(max_speed).iter().filter(|&&w| w < max_speed).count();
+    for k in 0..n_candidates {
         let mut lo = max_speed * 1e-3;
         let Some(mut g_lo) = gap(lo, k) else { continue };
         for i in 1..=n_grid {
@@ -73,7 +75,7 @@ pub fn critical_speeds(rotor: &Rotor, max_speed: f64, n_grid: usize) -> Vec<f64>
             let Some(g_hi) = gap(hi, k) else { break };
             if g_lo > 0.0 && g_hi <= 0.0 {
                 let (mut a, mut b) = (lo, hi);
-                for _ in 0..40 {
+                for _ in 0..30 {
                     let mid = 0.5 * (a + b);
                     match gap(mid, k) {
                         Some(g) if g > 0.0 => a = mid,
@@ -124,31 +126,33 @@ impl LinearRotor {
     }
 
     fn modes(&self, speed: f64) -> Vec<Mode> {
-        let a = self.state_matrix(speed);
-        let eigenvalues = a.clone().complex_eigenvalues();
-        let ac = a.map(|v| Complex::new(v, 0.0));
+        let eigenvalues = self.state_matrix(speed).complex_eigenvalues();
+        let damping = &self.m_inv_c + &self.m_inv_g * speed;
         let mut modes: Vec<Mode> = eigenvalues
             .iter()
             .filter(|l| l.im > 0.0 && l.norm() > RIGID_BODY_LIMIT)
             .map(|l| Mode {
                 frequency_hz: l.im / (2.0 * std::f64::consts::PI),
                 damping_ratio: -l.re / l.norm(),
-                whirl: self.whirl(&ac, *l),
+                whirl: self.whirl(&damping, *l),
             })
             .collect();
         modes.sort_by(|p, q| p.frequency_hz.total_cmp(&q.frequency_hz));
         modes
     }
 
-    /// Whirl direction from the eigenvector, found by inverse iteration.
-    fn whirl(&self, a: &DMatrix<Complex<f64>>, lambda: Complex<f64>) -> Whirl {
-        let n = a.nrows();
-        let shift = lambda * Complex::new(1.0 + 1e-9, 1e-9);
-        let mut shifted = a.clone();
+    /// Whirl direction from the mode shape x, found by inverse iteration on the
+    /// quadratic eigenproblem `(λ² I + λ M⁻¹(C + ΩG) + M⁻¹K) x = 0` (size n, not 2n).
+    fn whirl(&self, damping: &DMatrix<f64>, lambda: Complex<f64>) -> Whirl {
+        let n = self.m_inv_k.nrows();
+        let mu = lambda * Complex::new(1.0 + 1e-9, 1e-9);
+        let mut d = DMatrix::from_fn(n, n, |i, j| {
+            Complex::new(self.m_inv_k[(i, j)], 0.0) + mu * damping[(i, j)]
+        });
         for i in 0..n {
-            shifted[(i, i)] -= shift;
+            d[(i, i)] += mu * mu;
         }
-        let lu = shifted.lu();
+        let lu = d.lu();
         let mut v = nalgebra::DVector::from_element(n, Complex::new(1.0, 0.3));
         for _ in 0..3 {
             match lu.solve(&v) {

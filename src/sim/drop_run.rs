@@ -64,12 +64,25 @@ pub fn simulate_drop(
 ) -> DropResult {
     let system = DropSystem::new(model, settings.modal_cutoff_hz);
     let y0 = system.initial_state();
-    let mut recorder = Recorder::new(&system, settings, progress);
-    recorder.record_sample(0.0, &y0);
+    run_drop(case_name, &system, &y0, settings, progress)
+}
+
+/// Integrates an assembled drop from state `y0` at t = 0 (for drops that do
+/// not start centred and at rest, e.g. a rotor already whirling).
+pub fn run_drop(
+    case_name: &str,
+    system: &DropSystem,
+    y0: &[f64],
+    settings: &SolverSettings,
+    progress: &mut dyn FnMut(f64),
+) -> DropResult {
+    let mut recorder = Recorder::new(system, settings, progress);
+    recorder.last_y.copy_from_slice(y0);
+    recorder.record_sample(0.0, y0);
     let started = Instant::now();
     let outcome = match settings.integrator {
-        Integrator::Dopri5(d) => d.integrate(&system, 0.0, &y0, settings.duration, &mut recorder),
-        Integrator::Rk4(r) => r.integrate(&system, 0.0, &y0, settings.duration, &mut recorder),
+        Integrator::Dopri5(d) => d.integrate(system, 0.0, y0, settings.duration, &mut recorder),
+        Integrator::Rk4(r) => r.integrate(system, 0.0, y0, settings.duration, &mut recorder),
     };
     let wall = started.elapsed().as_secs_f64();
     let name = match settings.integrator {

@@ -82,7 +82,14 @@ pub struct DropSystem {
 impl DropSystem {
     /// Assembles a drop with the free–free modes up to `modal_cutoff_hz` (all when `None`).
     pub fn new(model: DropModel, modal_cutoff_hz: Option<f64>) -> Self {
-        let basis = ModalBasis::of_rotor(&model.rotor, modal_cutoff_hz);
+        // Residual flexibility where forces act: the bearing nodes and active AMBs.
+        let mut loaded: Vec<usize> = model.bearings.iter().map(|b| b.node()).collect();
+        loaded.extend(model.ambs.iter().filter(|a| a.is_active()).map(|a| a.node));
+        loaded.sort_unstable();
+        loaded.dedup();
+        let loaded_dofs: Vec<usize> =
+            loaded.iter().flat_map(|&n| [dof_index(n, Dof::Y), dof_index(n, Dof::Z)]).collect();
+        let basis = ModalBasis::of_rotor_with_residuals(&model.rotor, modal_cutoff_hz, &loaded_dofs);
         let matrices = model.rotor.matrices();
         let m = basis.n_modes();
         let damping = modal_damping(&model.rotor.damping, &basis);
