@@ -1,0 +1,90 @@
+//! The `catcher` command as a user runs it.
+
+use std::process::Command;
+
+fn catcher() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_catcher"))
+}
+
+#[test]
+fn simulate_writes_summary_history_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = catcher()
+        .args(["simulate", "studies/cases/ring-fixed-mu010.toml", "--quiet", "--set", "drop.duration_s=0.02", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "peak_contact_force_n", "max_penetration_m", "max_deflection_ratio", "backward_whirl",
+        "backward_whirl_duration_s", "min_whirl_frequency_hz", "simulated_time_s", "steps",
+        "rhs_evaluations", "wall_time_s", "bearings",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert!((summary["simulated_time_s"].as_f64().unwrap() - 0.02).abs() < 1e-9);
+    assert_eq!(summary["bearings"].as_array().unwrap().len(), 2);
+    let history = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
+    let rows = history.lines().count();
+    assert!((200..=203).contains(&rows), "10 kHz over 0.02 s: {rows} rows");
+    assert!(history.lines().next().unwrap().contains("left_contact_force_n"));
+    for plot in ["orbit_left.svg", "orbit_right.svg", "contact_force.svg", "whirl_frequency.svg", "speeds.svg"] {
+        let svg = std::fs::read_to_string(dir.path().join(plot)).unwrap();
+        assert!(svg.contains("<svg") && svg.len() > 2000, "{plot}");
+    }
+}
+
+#[test]
+fn modes_json_has_the_documented_shape() {
+    let out = catcher()
+        .args(["modes", "studies/cases/ring-soft-mu035.toml", "--speeds-rpm", "0,10000,20000", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 3);
+    assert_eq!(modes[1]["speed_rpm"].as_f64(), Some(10000.0));
+    let f: Vec<f64> = modes[0]["frequencies_hz"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!(f.windows(2).all(|w| w[0] <= w[1]), "ascending");
+    assert!(f[0] > 1.0, "rigid-body zero modes are left out");
+}
+
+fn expect_bad_input(case_text: &str, needle: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, case_text).unwrap();
+    let out = catcher().arg("simulate").arg(&path).arg("--out").arg(dir.path()).arg("--quiet").output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(needle), "expected '{needle}' in: {err}");
+    assert!(!err.contains("panicked"));
+}
+
+fn reference() -> String {
+    std::fs::read_to_string("studies/cases/ring-fixed-mu035.toml").unwrap()
+}
+
+#[test]
+fn bad_case_files_give_a_clear_error_and_status_2() {
+    expect_bad_input(&reference().replacen("clearance_mm = 0.3", "clearance_mm = -0.3", 1), "clearance_mm: must be > 0, got -0.3");
+    expect_bad_input(&reference().replacen("node = 0\ntype", "node = 40\ntype", 1), "node 40 is out of range");
+    expect_bad_input(&reference().replacen("[drop]", "[drop]\nspeed_rmp = 3", 1), "unknown field `speed_rmp`");
+    expect_bad_input(&reference().replacen("duration_s = 0.5", "", 1), "missing field `duration_s`");
+    expect_bad_input(&reference().replacen("type = \"ring\"", "type = \"sleeve\"", 1), "unknown variant `sleeve`");
+    expect_bad_input("this is not toml = = =", "bad.toml");
+}
+
+#[test]
+fn bad_overrides_and_arguments_give_status_2() {
+    let out = catcher().args(["simulate", "studies/cases/ring-fixed-mu035.toml", "--set", "drop.speed_rpm"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("expected PATH=VALUE"));
+    let out = catcher().args(["modes", "studies/cases/ring-fixed-mu035.toml", "--speeds-rpm", "0,fast"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = catcher().args(["simulate", "no/such/case.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read case file"));
+}
