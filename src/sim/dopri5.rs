@@ -78,15 +78,16 @@ impl Dopri5 {
         while t < t_end {
             let h_try = h.min(self.max_step).min(t_end - t);
             for s in 1..7 {
-                for i in 0..n {
-                    let mut acc = 0.0;
-                    for (j, kj) in k.iter().enumerate().take(s) {
-                        acc += A[s][j] * kj[i];
+                y_stage.copy_from_slice(&y);
+                for (j, kj) in k.iter().enumerate().take(s) {
+                    let a = h_try * A[s][j];
+                    if a != 0.0 {
+                        for (ys, kv) in y_stage.iter_mut().zip(kj) {
+                            *ys += a * kv;
+                        }
                     }
-                    y_stage[i] = y[i] + h_try * acc;
                 }
-                let (done, rest) = k.split_at_mut(s);
-                let _ = done;
+                let (_, rest) = k.split_at_mut(s);
                 sys.rhs(t + C[s] * h_try, &y_stage, &mut rest[0]);
             }
             stats.rhs_evaluations += 6;

@@ -10,8 +10,6 @@
 //! 4. **external loads** — AMB forces of a partial drop, imbalance, gravity;
 //! 5. **rotor** — `η̈ = Φᵀ F − (α_M I + α_K Λ) η̇ − Ω Gₘ η̇ − Λ η` (eq. 28 in modal form).
 
-use nalgebra::DMatrix;
-
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::AuxBearing;
 use crate::model::component::{Component, ContactReport, RotorPort};
@@ -69,7 +67,8 @@ pub struct DropSystem {
     pub basis: ModalBasis,
     n_modes: usize,
     damping: Vec<f64>,
-    gyroscopic: DMatrix<f64>,
+    /// Modal gyroscopic matrix Φᵀ G Φ, row-major (m × m).
+    gyroscopic: Vec<f64>,
     gravity_load: Vec<f64>,
     polar_inertia: f64,
     bearing_readers: Vec<NodeReader>,
@@ -93,7 +92,8 @@ impl DropSystem {
         let matrices = model.rotor.matrices();
         let m = basis.n_modes();
         let damping = modal_damping(&model.rotor.damping, &basis);
-        let gyroscopic = basis.project(&matrices.gyroscopic);
+        let g = basis.project(&matrices.gyroscopic);
+        let gyroscopic: Vec<f64> = (0..m).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| g[(i, j)]).collect();
         // Gravity: F = −g M e_z, projected.
         let n = model.rotor.n_dof();
         let ez = nalgebra::DVector::from_fn(n, |i, _| if i % 4 == Dof::Z as usize { 1.0 } else { 0.0 });
@@ -245,11 +245,8 @@ impl OdeSystem for DropSystem {
         }
 
         // Stage 5: rotor, eq. (28) in modal coordinates.
-        for j in 0..m {
-            let mut gyro = 0.0;
-            for (g, v) in self.gyroscopic.row(j).iter().zip(eta_dot) {
-                gyro += g * v;
-            }
+        for (j, g_row) in self.gyroscopic.chunks_exact(m).enumerate() {
+            let gyro: f64 = g_row.iter().zip(eta_dot).map(|(g, v)| g * v).sum();
             modal_force[j] -= self.damping[j] * eta_dot[j] + omega * gyro + self.basis.omega2[j] * eta[j];
         }
     }

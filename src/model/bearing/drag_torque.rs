@@ -32,7 +32,7 @@ impl DragTorque {
         let vn = self.viscosity_cst * n_rpm;
         let dm_mm = self.pitch_diameter * 1e3;
         let t_nmm = if vn >= 2000.0 {
-            1e-7 * self.f0 * vn.powf(2.0 / 3.0) * dm_mm.powi(3)
+            1e-7 * self.f0 * vn.cbrt().powi(2) * dm_mm.powi(3)
         } else {
             160e-7 * self.f0 * dm_mm.powi(3)
         };

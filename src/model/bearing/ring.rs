@@ -55,7 +55,7 @@ impl RingBearing {
     #[inline]
     fn contact_state(&self, port: &RotorPort, x: &[f64]) -> ContactState {
         let relative = [port.position[0] - x[0], port.position[1] - x[1]];
-        let e = relative[0].hypot(relative[1]);
+        let e = (relative[0] * relative[0] + relative[1] * relative[1]).sqrt();
         let penetration = e - self.clearance;
         if penetration <= 0.0 || e == 0.0 {
             return ContactState {
@@ -128,7 +128,7 @@ impl Component for RingBearing {
 
     fn gap(&self, port: &RotorPort, x: &[f64]) -> f64 {
         let relative = [port.position[0] - x[0], port.position[1] - x[1]];
-        self.clearance - relative[0].hypot(relative[1])
+        self.clearance - (relative[0] * relative[0] + relative[1] * relative[1]).sqrt()
     }
 
     fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport {
