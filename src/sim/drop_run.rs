@@ -42,7 +42,7 @@ pub struct HistoryRecord {
     /// Shaft position at each bearing node (relative to the housing), m.
     pub shaft_position: Vec<[f64; 2]>,
     pub contact: Vec<ContactReport>,
-    /// Whirl frequency at each bearing over the last sample interval, Hz (eq. 113).
+    /// Whirl frequency at each bearing, Hz: eq. (113) averaged over the last [`WHIRL_WINDOW`].
     pub whirl_hz: Vec<f64>,
     /// Deflection ratio at each AMB, eq. (79).
     pub deflection_ratio: Vec<f64>,
@@ -103,8 +103,13 @@ struct BearingTrack {
     friction_energy: f64,
     last_friction_power: f64,
     sample_position: [f64; 2],
-    sample_in_contact: bool,
+    /// Orbit angle turned in each of the last samples, and whether the shaft touched then.
+    window: std::collections::VecDeque<(f64, bool)>,
 }
+
+/// Span over which the whirl frequency is averaged, s: long enough to smooth the
+/// contact vibration riding on the orbit, short against a whirl period (4 ms at 250 Hz).
+pub const WHIRL_WINDOW: f64 = 2e-3;
 
 struct Recorder<'a> {
     system: &'a DropSystem,
@@ -155,7 +160,7 @@ impl<'a> Recorder<'a> {
                 friction_energy: 0.0,
                 last_friction_power: 0.0,
                 sample_position: [0.0, 0.0],
-                sample_in_contact: false,
+                window: Default::default(),
             })
             .collect();
         Self {
@@ -214,24 +219,31 @@ impl<'a> Recorder<'a> {
         let mut shaft_position = Vec::with_capacity(n_b);
         let mut contact = Vec::with_capacity(n_b);
         let mut whirl_hz = Vec::with_capacity(n_b);
+        let window_len = ((WHIRL_WINDOW / self.sample_dt).round() as usize).max(1);
         for i in 0..n_b {
             let c = sys.model.bearings[i].clearance();
             let port = sys.bearing_port(y, i);
             let report = sys.bearing_report(y, i);
             let track = &mut self.bearings[i];
             let in_contact = report.penetration > -CONTACT_BAND * c;
-            let rate = if self.history.is_empty() {
+            if !self.history.is_empty() {
+                track.window.push_back((turned_angle(track.sample_position, port.position), in_contact));
+                if track.window.len() > window_len {
+                    track.window.pop_front();
+                }
+            }
+            // Eq. (113) integrated over the window: angle turned / time.
+            let turned: f64 = track.window.iter().map(|w| w.0).sum();
+            let hz = if track.window.is_empty() {
                 0.0
             } else {
-                turned_angle(track.sample_position, port.position) / self.sample_dt
+                turned / (track.window.len() as f64 * self.sample_dt) / (2.0 * std::f64::consts::PI)
             };
-            let hz = rate / (2.0 * std::f64::consts::PI);
-            if in_contact && track.sample_in_contact {
+            if track.window.len() == window_len && track.window.iter().all(|w| w.1) {
                 track.min_whirl_hz = track.min_whirl_hz.min(hz);
                 track.max_whirl_hz = track.max_whirl_hz.max(hz);
             }
             track.sample_position = port.position;
-            track.sample_in_contact = in_contact;
             shaft_position.push(port.position);
             contact.push(report);
             whirl_hz.push(hz);

@@ -12,7 +12,7 @@ mod summary;
 mod whirl;
 
 pub use dopri5::Dopri5;
-pub use drop_run::{DropResult, HistoryRecord, Integrator, SolverSettings, run_drop, simulate_drop};
+pub use drop_run::{DropResult, HistoryRecord, Integrator, SolverSettings, WHIRL_WINDOW, run_drop, simulate_drop};
 pub use drop_system::{DropModel, DropSystem};
 pub use modal_basis::ModalBasis;
 pub use ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver};

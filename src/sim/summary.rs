@@ -28,7 +28,8 @@ pub struct BearingSummary {
     pub backward_whirl: bool,
     /// Total duration of backward whirl, s.
     pub backward_whirl_duration_s: f64,
-    /// Most negative whirl frequency while in contact, Hz (eq. 113; negative = backward).
+    /// Most negative whirl frequency while in contact, Hz (eq. 113 averaged over
+    /// `sim::WHIRL_WINDOW`, counted only when the shaft touched throughout it; negative = backward).
     pub min_whirl_frequency_hz: f64,
     /// Largest forward whirl frequency while in contact, Hz.
     pub max_whirl_frequency_hz: f64,
