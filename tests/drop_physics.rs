@@ -39,6 +39,7 @@ fn at_zero_speed_the_rotor_settles_on_the_abs_and_they_carry_its_weight() {
         })
         .sum::<f64>()
         / tail.len() as f64;
+    eprintln!("static: contact {mean:.2} N, weight {weight:.2} N");
     assert!((mean / weight - 1.0).abs() < 0.005, "contact forces {mean:.2} N vs weight {weight:.2} N");
 }
 
@@ -85,6 +86,7 @@ fn without_friction_or_damping_a_drop_conserves_energy() {
     // Scale: the energy released by falling through the clearance, m g c.
     let scale = sys.model.rotor.total_mass() * sys.model.gravity * sys.model.bearings[0].clearance();
     assert!(stats.steps > 100);
+    eprintln!("energy drift {:.3e} J = {:.3e} of m g c", log.max_drift, log.max_drift / scale);
     assert!(log.max_drift / scale < 1e-3, "energy drift {:.3e} J of m g c = {scale:.3} J", log.max_drift);
 }
 

@@ -37,6 +37,7 @@ fn slender_free_free_beam_matches_euler_bernoulli_within_1_percent() {
     let eb = euler_bernoulli(l, d);
     for k in 0..3 {
         let err = fe[k] / eb[k] - 1.0;
+        eprintln!("slender mode {}: FE {:.3} Hz, EB {:.3} Hz ({:+.3} %)", k + 1, fe[k], eb[k], 100.0 * err);
         assert!(err.abs() < 0.01, "mode {}: FE {:.3} Hz vs EB {:.3} Hz ({:+.3} %)", k + 1, fe[k], eb[k], 100.0 * err);
     }
 }
@@ -47,6 +48,7 @@ fn thick_beam_is_below_euler_bernoulli_as_timoshenko_theory_says() {
     let fe = bending_frequencies(&uniform_beam(l, d, 20));
     let eb = euler_bernoulli(l, d);
     for k in 0..3 {
+        eprintln!("thick mode {}: FE {:.1} Hz, EB {:.1} Hz ({:+.2} %)", k + 1, fe[k], eb[k], 100.0 * (fe[k] / eb[k] - 1.0));
         assert!(fe[k] < 0.99 * eb[k], "mode {}: {:.1} Hz not below EB {:.1} Hz", k + 1, fe[k], eb[k]);
     }
     // Shear and rotary inertia matter more for higher modes.
