@@ -8,6 +8,7 @@
 //!   one trait and knows no particular bearing;
 //! - [`analysis`]: linear analyses of the rotor (modes, Campbell data);
 //! - [`case`]: the TOML case file, its validation and the build of a model;
+//! - [`study`]: study files, the parallel runner, the SQLite store, Pareto and maps;
 //! - [`report`]: plots and exports drawn from results.
 //!
 //! Equation numbers in doc comments refer to the dissertation in
@@ -18,3 +19,4 @@ pub mod case;
 pub mod model;
 pub mod report;
 pub mod sim;
+pub mod study;

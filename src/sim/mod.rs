@@ -5,6 +5,7 @@
 mod dopri5;
 mod drop_run;
 mod drop_system;
+mod history_table;
 mod modal_basis;
 mod ode;
 mod rk4;
@@ -14,6 +15,7 @@ mod whirl;
 pub use dopri5::Dopri5;
 pub use drop_run::{DropResult, HistoryRecord, Integrator, SolverSettings, WHIRL_WINDOW, run_drop, simulate_drop};
 pub use drop_system::{DropModel, DropSystem};
+pub use history_table::history_table;
 pub use modal_basis::ModalBasis;
 pub use ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver};
 pub use rk4::Rk4;

@@ -1,0 +1,104 @@
+//! The per-run metrics a study stores and optimises, by name. Names are the
+//! store's column names; short aliases (`life`, `deflection_ratio`) are accepted.
+
+use serde::{Deserialize, Serialize};
+
+use crate::sim::DropSummary;
+
+/// A stored metric.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// Auxiliary-bearing fatigue life, drops to failure (bearing types with a fatigue model).
+    LifeDrops,
+    PeakContactForceN,
+    MaxDeflectionRatio,
+    MaxPenetrationM,
+    BackwardWhirlDurationS,
+    MinWhirlFrequencyHz,
+    MaxTemperatureRiseK,
+}
+
+impl Metric {
+    pub const ALL: [Metric; 7] = [
+        Metric::LifeDrops,
+        Metric::PeakContactForceN,
+        Metric::MaxDeflectionRatio,
+        Metric::MaxPenetrationM,
+        Metric::BackwardWhirlDurationS,
+        Metric::MinWhirlFrequencyHz,
+        Metric::MaxTemperatureRiseK,
+    ];
+
+    /// Column name in the `runs` table.
+    pub fn column(self) -> &'static str {
+        match self {
+            Metric::LifeDrops => "life_drops",
+            Metric::PeakContactForceN => "peak_contact_force_n",
+            Metric::MaxDeflectionRatio => "max_deflection_ratio",
+            Metric::MaxPenetrationM => "max_penetration_m",
+            Metric::BackwardWhirlDurationS => "backward_whirl_duration_s",
+            Metric::MinWhirlFrequencyHz => "min_whirl_frequency_hz",
+            Metric::MaxTemperatureRiseK => "max_temperature_rise_k",
+        }
+    }
+
+    /// Parses a column name or alias.
+    pub fn parse(name: &str) -> Option<Metric> {
+        let alias = match name {
+            "life" => "life_drops",
+            "deflection_ratio" => "max_deflection_ratio",
+            "peak_force" | "contact_force" => "peak_contact_force_n",
+            "penetration" => "max_penetration_m",
+            "backward_whirl_duration" => "backward_whirl_duration_s",
+            "temperature_rise" => "max_temperature_rise_k",
+            other => other,
+        };
+        Metric::ALL.into_iter().find(|m| m.column() == alias)
+    }
+
+    /// The metric's value in a drop summary (`None` where the model does not compute it).
+    pub fn of(self, s: &DropSummary) -> Option<f64> {
+        match self {
+            Metric::LifeDrops | Metric::MaxTemperatureRiseK => None,
+            Metric::PeakContactForceN => Some(s.peak_contact_force_n),
+            Metric::MaxDeflectionRatio => Some(s.max_deflection_ratio),
+            Metric::MaxPenetrationM => Some(s.max_penetration_m),
+            Metric::BackwardWhirlDurationS => Some(s.backward_whirl_duration_s),
+            Metric::MinWhirlFrequencyHz => Some(s.min_whirl_frequency_hz),
+        }
+    }
+
+    /// Whether larger is better when nothing else is said.
+    pub fn larger_is_better(self) -> bool {
+        matches!(self, Metric::LifeDrops | Metric::MinWhirlFrequencyHz)
+    }
+}
+
+/// All metrics of one run (or one aggregated design), `None` = not available.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MetricValues(pub Vec<(Metric, Option<f64>)>);
+
+impl MetricValues {
+    pub fn get(&self, m: Metric) -> Option<f64> {
+        self.0.iter().find(|(k, _)| *k == m).and_then(|(_, v)| *v)
+    }
+    pub fn from_summary(s: &DropSummary) -> Self {
+        Self(Metric::ALL.iter().map(|&m| (m, m.of(s))).collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_aliases_round_trip() {
+        for m in Metric::ALL {
+            assert_eq!(Metric::parse(m.column()), Some(m));
+        }
+        assert_eq!(Metric::parse("life"), Some(Metric::LifeDrops));
+        assert_eq!(Metric::parse("deflection_ratio"), Some(Metric::MaxDeflectionRatio));
+        assert_eq!(Metric::parse("lifetime"), None);
+    }
+}

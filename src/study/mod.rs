@@ -1,0 +1,18 @@
+//! Studies: many drops over design variables and uncertain parameters, run
+//! in parallel, stored in SQLite, queried as Pareto fronts and design maps.
+//!
+//! Pipeline: [`spec`] (the study file) → [`expand`] (design points × samples)
+//! → [`runner`] (rayon workers, one writer) → [`store`] (sqlx/SQLite) →
+//! [`aggregate`], [`pareto`], [`map`] (queries).
+
+pub mod aggregate;
+mod error;
+pub mod expand;
+pub mod map;
+pub mod metrics;
+pub mod pareto;
+pub mod runner;
+pub mod spec;
+pub mod store;
+
+pub use error::StudyError;

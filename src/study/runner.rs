@@ -1,0 +1,212 @@
+//! The study runner: expands a study, registers it in the store, and spreads
+//! the runs still to do over a rayon pool. Workers only simulate; they send
+//! their results to one writer task that commits them in batches, so a kill
+//! loses at most the runs in flight and rerunning resumes.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+use sha2::{Digest, Sha256};
+use tokio::sync::mpsc;
+
+use super::error::StudyError;
+use super::expand::{Plan, plan};
+use super::spec::StudySpec;
+use super::store::{RunEvent, RunOutcome, RunTask, Store};
+use crate::case::{Override, build, parse};
+use crate::sim::{DropStatus, history_table, simulate_drop};
+
+/// Rate of the decimated history stored per run, Hz.
+pub const STORED_HISTORY_RATE_HZ: f64 = 1000.0;
+/// Largest number of worker events committed in one transaction.
+const BATCH: usize = 32;
+/// Longest a finished result waits before it is committed.
+const FLUSH_AFTER: Duration = Duration::from_millis(500);
+
+/// A study read from its file, with its base case.
+#[derive(Debug, Clone)]
+pub struct LoadedStudy {
+    pub spec: StudySpec,
+    pub spec_text: String,
+    pub base_case_path: PathBuf,
+    pub base_case_text: String,
+    pub plan: Plan,
+}
+
+impl LoadedStudy {
+    /// Reads the study file and its base case, and checks that every run's case builds.
+    pub fn read(path: &Path) -> Result<Self, StudyError> {
+        let (spec, spec_text) = StudySpec::read(path)?;
+        let base_case_path = path.parent().unwrap_or(Path::new(".")).join(&spec.study.base_case);
+        let base_case_text = std::fs::read_to_string(&base_case_path).map_err(|e| StudyError::Io {
+            path: base_case_path.display().to_string(),
+            message: format!("{e} (study.base_case is relative to the study file)"),
+        })?;
+        let plan = plan(&spec)?;
+        let study = Self { spec, spec_text, base_case_path, base_case_text, plan };
+        // Fail early on a path that does not exist in the case or a value it rejects.
+        if let (Some(d), Some(s)) = (study.plan.designs.first(), study.plan.samples.first()) {
+            study.build_case(&RunTask { id: 0, design_index: 0, sample_index: 0, design: d.clone(), sample: s.clone() })?;
+        }
+        Ok(study)
+    }
+
+    /// sha256 of the study text and the base case text.
+    pub fn hash(&self) -> String {
+        let mut h = Sha256::new();
+        h.update(self.spec_text.as_bytes());
+        h.update([0]);
+        h.update(self.base_case_text.as_bytes());
+        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// The overrides that turn the base case into one run's case.
+    pub fn overrides(&self, task: &RunTask) -> Result<Vec<Override>, StudyError> {
+        let mut o: Vec<Override> = self.spec.study.set.iter().map(|s| s.parse()).collect::<Result<_, _>>()?;
+        if let Some(d) = self.spec.study.duration_s {
+            o.push(Override::new("drop.duration_s", toml::Value::Float(d)));
+        }
+        for (path, v) in task.design.0.iter().chain(&task.sample.0) {
+            o.push(Override::new(path, toml::Value::Float(*v)));
+        }
+        Ok(o)
+    }
+
+    pub fn build_case(&self, task: &RunTask) -> Result<crate::case::BuiltCase, StudyError> {
+        let spec = parse(&self.base_case_text, &self.overrides(task)?, &self.base_case_path.display().to_string())?;
+        Ok(build(&spec, &self.spec.study.name)?)
+    }
+
+    /// Simulates one run. Never panics the study: errors become failed runs.
+    pub fn simulate(&self, task: &RunTask) -> RunOutcome {
+        let started = Instant::now();
+        let case = match self.build_case(task) {
+            Ok(c) => c,
+            Err(e) => {
+                return RunOutcome { summary: None, error: Some(e.to_string()), history_csv: None, wall_time_s: 0.0 };
+            }
+        };
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            simulate_drop(&case.name, case.model.clone(), &case.settings, &mut |_| {})
+        }));
+        let wall_time_s = started.elapsed().as_secs_f64();
+        match result {
+            Ok(r) => {
+                let stride = (case.settings.sample_rate_hz / STORED_HISTORY_RATE_HZ).round().max(1.0) as usize;
+                let error = match r.summary.status {
+                    DropStatus::Completed => None,
+                    DropStatus::Diverged => Some(r.summary.error.clone().unwrap_or_else(|| "diverged".into())),
+                };
+                RunOutcome {
+                    history_csv: Some((case.settings.sample_rate_hz / stride as f64, history_table(&case.model, &r.history, stride))),
+                    summary: Some(r.summary),
+                    error,
+                    wall_time_s,
+                }
+            }
+            Err(_) => RunOutcome { summary: None, error: Some("the simulation panicked (a bug: please report it)".into()), history_csv: None, wall_time_s },
+        }
+    }
+}
+
+/// How to run a study.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub db: PathBuf,
+    /// Worker threads (0: all cores).
+    pub jobs: usize,
+    pub retry_failed: bool,
+}
+
+/// What a study run did.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RunReport {
+    pub study: String,
+    pub total_runs: usize,
+    pub already_done: usize,
+    pub simulated: usize,
+    pub failed: usize,
+    pub wall_time_s: f64,
+    pub complete: bool,
+}
+
+/// Progress callback: (runs finished in this process, runs to do in this process).
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+/// Runs (or resumes) a study.
+pub fn run_study(study: &LoadedStudy, options: &RunOptions, progress: Progress) -> Result<RunReport, StudyError> {
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| StudyError::Database { path: options.db.display().to_string(), message: e.to_string() })?;
+    runtime.block_on(run_async(study, options, progress))
+}
+
+async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress<'_>) -> Result<RunReport, StudyError> {
+    let started = Instant::now();
+    let store = Store::open(&options.db).await?;
+    let name = &study.spec.study.name;
+    let id = store.register(name, &study.spec_text, &study.hash(), &study.base_case_text, &study.plan).await?;
+    let tasks = store.pending(id, options.retry_failed).await?;
+    let total = study.plan.n_runs();
+    let todo = tasks.len();
+    progress(0, todo);
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs)
+        .build()
+        .map_err(|e| StudyError::Query(format!("cannot start {} worker threads: {e}", options.jobs)))?;
+    let (tx, mut rx) = mpsc::unbounded_channel::<RunEvent>();
+    let worker = {
+        let study = study.clone();
+        std::thread::spawn(move || {
+            pool.install(|| {
+                tasks.par_iter().for_each_with(tx, |tx, task| {
+                    let _ = tx.send(RunEvent::Started { id: task.id });
+                    let outcome = study.simulate(task);
+                    let _ = tx.send(RunEvent::Finished { id: task.id, outcome });
+                });
+            });
+        })
+    };
+
+    // The one writer: batch events, commit on size or age.
+    let (mut finished, mut failed) = (0usize, 0usize);
+    let mut batch: Vec<RunEvent> = Vec::new();
+    let mut oldest: Option<Instant> = None;
+    loop {
+        let wait = oldest.map_or(FLUSH_AFTER, |t| FLUSH_AFTER.saturating_sub(t.elapsed()));
+        let event = tokio::time::timeout(wait, rx.recv()).await;
+        let closed = matches!(event, Ok(None));
+        if let Ok(Some(e)) = event {
+            if let RunEvent::Finished { outcome, .. } = &e {
+                finished += 1;
+                failed += usize::from(outcome.error.is_some());
+                progress(finished, todo);
+            }
+            oldest.get_or_insert_with(Instant::now);
+            batch.push(e);
+        }
+        let due = oldest.is_some_and(|t| t.elapsed() >= FLUSH_AFTER);
+        if !batch.is_empty() && (batch.len() >= BATCH || due || closed) {
+            store.write(&batch).await?;
+            batch.clear();
+            oldest = None;
+        }
+        if closed {
+            break;
+        }
+    }
+    worker.join().map_err(|_| StudyError::Query("a worker thread panicked".into()))?;
+    let complete = store.finish_if_complete(id).await?;
+    Ok(RunReport {
+        study: name.clone(),
+        total_runs: total,
+        already_done: total - todo,
+        simulated: finished,
+        failed,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        complete,
+    })
+}

@@ -1,0 +1,340 @@
+//! The study file (`studies/*.toml`): a base case, design variables with
+//! their ranges, a design of experiments, uncertain parameters evaluated for
+//! every design, a robust aggregate, objectives and constraints.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::error::StudyError;
+use super::metrics::Metric;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    pub study: StudyInfo,
+    /// Design variables (`[[design]]`): case fields by dotted path.
+    #[serde(default)]
+    pub design: Vec<Variable>,
+    #[serde(default)]
+    pub doe: Doe,
+    /// Uncertain parameters (`[[uncertain]]`), every combination evaluated for each design.
+    #[serde(default)]
+    pub uncertain: Vec<Variable>,
+    #[serde(default)]
+    pub aggregate: Aggregate,
+    #[serde(default)]
+    pub objective: Vec<Objective>,
+    #[serde(default)]
+    pub constraint: Vec<Constraint>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyInfo {
+    /// Names the study in every command.
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Base case file, relative to the study file.
+    pub base_case: PathBuf,
+    /// Overrides `drop.duration_s` of the base case, s.
+    pub duration_s: Option<f64>,
+    /// Further fixed overrides of the base case, `"path=value"`.
+    #[serde(default)]
+    pub set: Vec<String>,
+}
+
+/// A varied case field: explicit `values`, or `min`/`max` with `levels` (grid) .
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variable {
+    /// Dotted case path, e.g. `bearing.support.stiffness_n_per_m`.
+    pub path: String,
+    pub values: Option<Vec<f64>>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// Grid levels between min and max (inclusive), default 5.
+    pub levels: Option<usize>,
+    /// Space levels logarithmically (positive ranges only).
+    #[serde(default)]
+    pub log: bool,
+}
+
+/// How design points are drawn from the design variables.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Doe {
+    /// Every combination of the variables' values or levels.
+    #[default]
+    Grid,
+    /// Latin hypercube over `[min, max]` of each variable.
+    LatinHypercube {
+        samples: usize,
+        #[serde(default)]
+        seed: u64,
+    },
+    /// Explicit design points, one value per design variable, in order.
+    List { points: Vec<Vec<f64>> },
+}
+
+/// Robust aggregate of a design's runs over the uncertain samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Robust {
+    /// The worst value in the objective's sense (default).
+    #[default]
+    Worst,
+    Mean,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Aggregate {
+    #[serde(default)]
+    pub robust: Robust,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sense {
+    Minimize,
+    Maximize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Objective {
+    pub metric: String,
+    pub sense: Sense,
+}
+
+/// `metric ≤ max` and/or `metric ≥ min`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Constraint {
+    pub metric: String,
+    pub max: Option<f64>,
+    pub min: Option<f64>,
+}
+
+/// A validated objective.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Goal {
+    pub metric: Metric,
+    pub sense: Sense,
+}
+
+/// A validated constraint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limit {
+    pub metric: Metric,
+    pub max: Option<f64>,
+    pub min: Option<f64>,
+}
+
+impl Limit {
+    /// Whether `value` satisfies the limit; a missing value does not.
+    pub fn holds(&self, value: Option<f64>) -> bool {
+        let Some(v) = value else { return false };
+        self.max.is_none_or(|m| v <= m) && self.min.is_none_or(|m| v >= m)
+    }
+}
+
+fn metric(field: &str, name: &str) -> Result<Metric, StudyError> {
+    Metric::parse(name).ok_or_else(|| {
+        let names: Vec<&str> = Metric::ALL.iter().map(|m| m.column()).collect();
+        StudyError::invalid(field, format!("unknown metric '{name}', expected one of {}", names.join(", ")))
+    })
+}
+
+impl StudySpec {
+    /// Reads and parses a study file.
+    pub fn read(path: &Path) -> Result<(Self, String), StudyError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| StudyError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let spec = Self::parse(&text, &path.display().to_string())?;
+        Ok((spec, text))
+    }
+
+    /// Parses study text; errors name the field and line.
+    pub fn parse(text: &str, origin: &str) -> Result<Self, StudyError> {
+        let de = toml::Deserializer::new(text);
+        let spec: Self = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner().to_string();
+            let message = if path.is_empty() || path == "." { inner } else { format!("at `{path}`: {inner}") };
+            StudyError::Parse { origin: origin.to_string(), message: message.trim_end().to_string() }
+        })?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    pub fn goals(&self) -> Result<Vec<Goal>, StudyError> {
+        self.objective
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Ok(Goal { metric: metric(&format!("objective[{i}].metric"), &o.metric)?, sense: o.sense }))
+            .collect()
+    }
+
+    pub fn limits(&self) -> Result<Vec<Limit>, StudyError> {
+        self.constraint
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let f = format!("constraint[{i}]");
+                if c.max.is_none() && c.min.is_none() {
+                    return Err(StudyError::invalid(f, "give `max`, `min` or both"));
+                }
+                Ok(Limit { metric: metric(&format!("{f}.metric"), &c.metric)?, max: c.max, min: c.min })
+            })
+            .collect()
+    }
+
+    /// Checks what serde cannot: names, ranges, the DOE against the variables.
+    pub fn validate(&self) -> Result<(), StudyError> {
+        let name = &self.study.name;
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) {
+            return Err(StudyError::invalid(
+                "study.name",
+                format!("'{name}' must be non-empty and use only letters, digits, '-', '_' and '.'"),
+            ));
+        }
+        if let Some(d) = self.study.duration_s {
+            if !(d.is_finite() && d > 0.0) {
+                return Err(StudyError::invalid("study.duration_s", format!("must be > 0, got {d}")));
+            }
+        }
+        for (kind, vars) in [("design", &self.design), ("uncertain", &self.uncertain)] {
+            for (i, v) in vars.iter().enumerate() {
+                v.levels_checked(&format!("{kind}[{i}]"), matches!(self.doe, Doe::LatinHypercube { .. }) && kind == "design")?;
+            }
+        }
+        let mut paths: Vec<&str> = self.design.iter().chain(&self.uncertain).map(|v| v.path.as_str()).collect();
+        paths.sort_unstable();
+        if let Some(w) = paths.windows(2).find(|w| w[0] == w[1]) {
+            return Err(StudyError::invalid("design/uncertain", format!("path '{}' is varied twice", w[0])));
+        }
+        match &self.doe {
+            Doe::Grid => {}
+            Doe::LatinHypercube { samples, .. } => {
+                if *samples == 0 {
+                    return Err(StudyError::invalid("doe.samples", "must be ≥ 1"));
+                }
+            }
+            Doe::List { points } => {
+                for (i, p) in points.iter().enumerate() {
+                    if p.len() != self.design.len() {
+                        return Err(StudyError::invalid(
+                            format!("doe.points[{i}]"),
+                            format!("has {} values for {} design variables", p.len(), self.design.len()),
+                        ));
+                    }
+                }
+            }
+        }
+        self.goals()?;
+        self.limits()?;
+        Ok(())
+    }
+}
+
+impl Variable {
+    /// The values a grid takes; `continuous` only checks min/max (for Latin hypercubes).
+    pub fn levels_checked(&self, field: &str, continuous: bool) -> Result<Vec<f64>, StudyError> {
+        if self.path.is_empty() {
+            return Err(StudyError::invalid(format!("{field}.path"), "must not be empty"));
+        }
+        let f = |s: &str| format!("{field} '{}'.{s}", self.path);
+        match (&self.values, self.min, self.max) {
+            (Some(v), None, None) if !continuous => {
+                if v.is_empty() || v.iter().any(|x| !x.is_finite()) {
+                    return Err(StudyError::invalid(f("values"), "must be a non-empty list of finite numbers"));
+                }
+                Ok(v.clone())
+            }
+            (None, Some(lo), Some(hi)) => {
+                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                    return Err(StudyError::invalid(f("min"), format!("min must be < max, got {lo} and {hi}")));
+                }
+                if self.log && lo <= 0.0 {
+                    return Err(StudyError::invalid(f("min"), format!("log spacing needs min > 0, got {lo}")));
+                }
+                let n = self.levels.unwrap_or(5);
+                if n < 2 && !continuous {
+                    return Err(StudyError::invalid(f("levels"), format!("must be ≥ 2, got {n}")));
+                }
+                Ok((0..n)
+                    .map(|i| {
+                        let s = i as f64 / (n.max(2) - 1) as f64;
+                        if self.log { lo * (hi / lo).powf(s) } else { lo + s * (hi - lo) }
+                    })
+                    .collect())
+            }
+            _ if continuous => Err(StudyError::invalid(f("min"), "a Latin hypercube needs `min` and `max`")),
+            _ => Err(StudyError::invalid(f("values"), "give either `values = [...]` or `min`, `max` (and `levels`)")),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+[study]
+name = "s1"
+base_case = "cases/ring-soft-mu035.toml"
+duration_s = 0.1
+
+[[design]]
+path = "bearing.support.stiffness_n_per_m"
+min = 1e8
+max = 1e9
+levels = 3
+log = true
+
+[[uncertain]]
+path = "bearing.friction.mu_dynamic"
+values = [0.1, 0.35]
+
+[[objective]]
+metric = "peak_contact_force_n"
+sense = "minimize"
+
+[[constraint]]
+metric = "deflection_ratio"
+max = 1.0
+"#;
+
+    #[test]
+    fn valid_file_round_trips() {
+        let spec = StudySpec::parse(GOOD, "t").unwrap();
+        let again = StudySpec::parse(&toml::to_string(&spec).unwrap(), "t").unwrap();
+        assert_eq!(spec, again);
+        let levels = spec.design[0].levels_checked("d", false).unwrap();
+        assert!((levels[1] - 1e8 * 10f64.sqrt()).abs() < 1.0);
+        assert_eq!(spec.limits().unwrap()[0].metric, Metric::MaxDeflectionRatio);
+    }
+
+    #[test]
+    fn each_kind_of_bad_input_is_named() {
+        let cases = [
+            (GOOD.replace("name = \"s1\"", "name = \"bad name\""), "study.name"),
+            (GOOD.replace("levels = 3", "levels = 1"), "levels"),
+            (GOOD.replace("min = 1e8", "min = 2e9"), "min must be < max"),
+            (GOOD.replace("metric = \"deflection_ratio\"", "metric = \"deflection\""), "unknown metric 'deflection'"),
+            (GOOD.replace("sense = \"minimize\"", "sense = \"smallest\""), "unknown variant `smallest`"),
+            (GOOD.replace("duration_s = 0.1", "duration_s = 0.1\nspeed = 3"), "unknown field `speed`"),
+            (GOOD.replace("max = 1.0\n", ""), "give `max`, `min` or both"),
+            (GOOD.replace("path = \"bearing.friction.mu_dynamic\"", "path = \"bearing.support.stiffness_n_per_m\""), "varied twice"),
+        ];
+        for (text, needle) in cases {
+            let e = StudySpec::parse(&text, "t").unwrap_err().to_string();
+            assert!(e.contains(needle), "'{needle}' not in: {e}");
+        }
+        let line = StudySpec::parse(&GOOD.replace("duration_s = 0.1", "duration_s = \"long\""), "t").unwrap_err().to_string();
+        assert!(line.contains("line 5"), "{line}");
+    }
+}

@@ -1,0 +1,376 @@
+//! The study store: SQLite through sqlx, migrations from `migrations/` applied
+//! on open, WAL journal so readers never block the writer, and one writer
+//! that commits results in batches. Simulations never touch the database.
+
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use std::time::Duration;
+
+use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
+use sqlx::{Row, SqlitePool};
+
+use super::error::StudyError;
+use super::expand::{Assignment, Plan};
+use super::metrics::{Metric, MetricValues};
+use crate::sim::DropSummary;
+
+/// Code version recorded with every study.
+pub const CODE_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// An open study database.
+#[derive(Debug, Clone)]
+pub struct Store {
+    pool: SqlitePool,
+    path: PathBuf,
+}
+
+/// A run still to be simulated.
+#[derive(Debug, Clone)]
+pub struct RunTask {
+    pub id: i64,
+    pub design_index: i64,
+    pub sample_index: i64,
+    pub design: Assignment,
+    pub sample: Assignment,
+}
+
+/// What a worker reports to the writer.
+#[derive(Debug, Clone)]
+pub enum RunEvent {
+    Started { id: i64 },
+    Finished { id: i64, outcome: RunOutcome },
+}
+
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    /// `None`: the run failed before producing a summary (e.g. an invalid case).
+    pub summary: Option<DropSummary>,
+    pub error: Option<String>,
+    pub history_csv: Option<(f64, String)>,
+    pub wall_time_s: f64,
+}
+
+/// A stored study.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct StudyRow {
+    pub id: i64,
+    pub name: String,
+    pub spec_toml: String,
+    pub created_at: String,
+    pub finished_at: Option<String>,
+    pub code_version: String,
+    pub pending: i64,
+    pub running: i64,
+    pub done: i64,
+    pub failed: i64,
+}
+
+/// A stored run with its parameters and metrics.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RunRow {
+    pub id: i64,
+    pub design_index: i64,
+    pub sample_index: i64,
+    pub design: Assignment,
+    pub sample: Assignment,
+    pub status: String,
+    pub error: Option<String>,
+    pub metrics: MetricValues,
+    pub backward_whirl: Option<bool>,
+    pub wall_time_s: Option<f64>,
+}
+
+fn db_err(path: &Path) -> impl Fn(sqlx::Error) -> StudyError + '_ {
+    move |e| StudyError::Database { path: path.display().to_string(), message: e.to_string() }
+}
+
+impl Store {
+    /// Opens (creating if needed) the database and applies the migrations.
+    pub async fn open(path: &Path) -> Result<Self, StudyError> {
+        let err = db_err(path);
+        let url = format!("sqlite://{}", path.display());
+        let options = SqliteConnectOptions::from_str(&url)
+            .map_err(&err)?
+            .create_if_missing(true)
+            .journal_mode(SqliteJournalMode::Wal)
+            .synchronous(SqliteSynchronous::Normal)
+            .busy_timeout(Duration::from_secs(30))
+            .foreign_keys(true);
+        let pool = SqlitePoolOptions::new().max_connections(1).connect_with(options).await.map_err(&err)?;
+        sqlx::migrate!("./migrations")
+            .run(&pool)
+            .await
+            .map_err(|e| StudyError::Database { path: path.display().to_string(), message: e.to_string() })?;
+        Ok(Self { pool, path: path.to_path_buf() })
+    }
+
+    fn err(&self) -> impl Fn(sqlx::Error) -> StudyError + '_ {
+        db_err(&self.path)
+    }
+
+    /// Registers a study and its design points and runs. An existing study of
+    /// the same name is reused if its spec hash matches (resume); otherwise it
+    /// is an error, so results of different specs never mix.
+    pub async fn register(
+        &self,
+        name: &str,
+        spec_toml: &str,
+        spec_hash: &str,
+        base_case: &str,
+        plan: &Plan,
+    ) -> Result<i64, StudyError> {
+        let err = self.err();
+        let existing = sqlx::query("SELECT id, spec_hash FROM studies WHERE name = ?")
+            .bind(name)
+            .fetch_optional(&self.pool)
+            .await
+            .map_err(&err)?;
+        let mut tx = self.pool.begin().await.map_err(&err)?;
+        let id: i64 = match existing {
+            Some(row) => {
+                let hash: String = row.get("spec_hash");
+                if hash != spec_hash {
+                    return Err(StudyError::invalid(
+                        "study.name",
+                        format!(
+                            "a study named '{name}' with a different spec or base case is already in {}; \
+                             rename the study or delete it with `catcher study delete {name}`",
+                            self.path.display()
+                        ),
+                    ));
+                }
+                row.get("id")
+            }
+            None => sqlx::query(
+                "INSERT INTO studies (name, spec_toml, spec_hash, base_case, code_version, created_at) \
+                 VALUES (?, ?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%SZ', 'now')) RETURNING id",
+            )
+            .bind(name)
+            .bind(spec_toml)
+            .bind(spec_hash)
+            .bind(base_case)
+            .bind(CODE_VERSION)
+            .fetch_one(&mut *tx)
+            .await
+            .map_err(&err)?
+            .get("id"),
+        };
+        for (d, design) in plan.designs.iter().enumerate() {
+            sqlx::query("INSERT OR IGNORE INTO design_points (study_id, design_index, parameters_json) VALUES (?, ?, ?)")
+                .bind(id)
+                .bind(d as i64)
+                .bind(design.to_json())
+                .execute(&mut *tx)
+                .await
+                .map_err(&err)?;
+            for (s, sample) in plan.samples.iter().enumerate() {
+                sqlx::query(
+                    "INSERT OR IGNORE INTO runs (study_id, design_index, sample_index, uncertain_json, status) \
+                     VALUES (?, ?, ?, ?, 'pending')",
+                )
+                .bind(id)
+                .bind(d as i64)
+                .bind(s as i64)
+                .bind(sample.to_json())
+                .execute(&mut *tx)
+                .await
+                .map_err(&err)?;
+            }
+        }
+        tx.commit().await.map_err(&err)?;
+        Ok(id)
+    }
+
+    /// Runs left to do: pending ones, those that were running when a previous
+    /// process died, and failed ones when `retry_failed`.
+    pub async fn pending(&self, study_id: i64, retry_failed: bool) -> Result<Vec<RunTask>, StudyError> {
+        let err = self.err();
+        let statuses = if retry_failed { "('pending','running','failed')" } else { "('pending','running')" };
+        let rows = sqlx::query(&format!(
+            "SELECT r.id, r.design_index, r.sample_index, r.uncertain_json, d.parameters_json \
+             FROM runs r JOIN design_points d ON d.study_id = r.study_id AND d.design_index = r.design_index \
+             WHERE r.study_id = ? AND r.status IN {statuses} ORDER BY r.design_index, r.sample_index"
+        ))
+        .bind(study_id)
+        .fetch_all(&self.pool)
+        .await
+        .map_err(&err)?;
+        rows.into_iter()
+            .map(|r| {
+                Ok(RunTask {
+                    id: r.get("id"),
+                    design_index: r.get("design_index"),
+                    sample_index: r.get("sample_index"),
+                    design: Assignment::from_json(r.get("parameters_json")).map_err(StudyError::Query)?,
+                    sample: Assignment::from_json(r.get("uncertain_json")).map_err(StudyError::Query)?,
+                })
+            })
+            .collect()
+    }
+
+    /// Writes a batch of worker events in one transaction.
+    pub async fn write(&self, events: &[RunEvent]) -> Result<(), StudyError> {
+        let err = self.err();
+        let mut tx = self.pool.begin().await.map_err(&err)?;
+        for e in events {
+            match e {
+                RunEvent::Started { id } => {
+                    sqlx::query(
+                        "UPDATE runs SET status = 'running', started_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') \
+                         WHERE id = ? AND status != 'done'",
+                    )
+                    .bind(id)
+                    .execute(&mut *tx)
+                    .await
+                    .map_err(&err)?;
+                }
+                RunEvent::Finished { id, outcome } => {
+                    let s = outcome.summary.as_ref();
+                    let status = if outcome.error.is_some() { "failed" } else { "done" };
+                    let m = |metric: Metric| s.and_then(|s| metric.of(s));
+                    sqlx::query(
+                        "UPDATE runs SET status = ?, error = ?, life_drops = ?, peak_contact_force_n = ?, \
+                         max_deflection_ratio = ?, max_penetration_m = ?, backward_whirl = ?, \
+                         backward_whirl_duration_s = ?, min_whirl_frequency_hz = ?, max_temperature_rise_k = ?, \
+                         race_spin_up_time_s = ?, final_rotor_speed_rpm = ?, simulated_time_s = ?, steps = ?, \
+                         rhs_evaluations = ?, wall_time_s = ?, summary_json = ?, \
+                         finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?",
+                    )
+                    .bind(status)
+                    .bind(&outcome.error)
+                    .bind(m(Metric::LifeDrops))
+                    .bind(m(Metric::PeakContactForceN))
+                    .bind(m(Metric::MaxDeflectionRatio))
+                    .bind(m(Metric::MaxPenetrationM))
+                    .bind(s.map(|s| s.backward_whirl))
+                    .bind(m(Metric::BackwardWhirlDurationS))
+                    .bind(m(Metric::MinWhirlFrequencyHz))
+                    .bind(m(Metric::MaxTemperatureRiseK))
+                    .bind(s.and_then(|s| s.race_spin_up_time_s))
+                    .bind(s.map(|s| s.final_rotor_speed_rpm))
+                    .bind(s.map(|s| s.simulated_time_s))
+                    .bind(s.map(|s| s.steps as i64))
+                    .bind(s.map(|s| s.rhs_evaluations as i64))
+                    .bind(outcome.wall_time_s)
+                    .bind(s.map(|s| serde_json::to_string(s).unwrap_or_default()))
+                    .bind(id)
+                    .execute(&mut *tx)
+                    .await
+                    .map_err(&err)?;
+                    if let Some((rate, csv)) = &outcome.history_csv {
+                        sqlx::query("INSERT OR REPLACE INTO histories (run_id, sample_rate_hz, csv) VALUES (?, ?, ?)")
+                            .bind(id)
+                            .bind(rate)
+                            .bind(csv)
+                            .execute(&mut *tx)
+                            .await
+                            .map_err(&err)?;
+                    }
+                }
+            }
+        }
+        tx.commit().await.map_err(&err)?;
+        Ok(())
+    }
+
+    /// Marks a study finished when no run is left pending or running.
+    pub async fn finish_if_complete(&self, study_id: i64) -> Result<bool, StudyError> {
+        let err = self.err();
+        let left: i64 = sqlx::query("SELECT COUNT(*) AS n FROM runs WHERE study_id = ? AND status IN ('pending','running')")
+            .bind(study_id)
+            .fetch_one(&self.pool)
+            .await
+            .map_err(&err)?
+            .get("n");
+        if left == 0 {
+            sqlx::query("UPDATE studies SET finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?")
+                .bind(study_id)
+                .execute(&self.pool)
+                .await
+                .map_err(&err)?;
+        }
+        Ok(left == 0)
+    }
+
+    /// Every study with its run counts by status.
+    pub async fn studies(&self) -> Result<Vec<StudyRow>, StudyError> {
+        let err = self.err();
+        let rows = sqlx::query(
+            "SELECT s.id, s.name, s.spec_toml, s.created_at, s.finished_at, s.code_version, \
+             SUM(r.status = 'pending') AS pending, SUM(r.status = 'running') AS running, \
+             SUM(r.status = 'done') AS done, SUM(r.status = 'failed') AS failed \
+             FROM studies s LEFT JOIN runs r ON r.study_id = s.id GROUP BY s.id ORDER BY s.created_at, s.id",
+        )
+        .fetch_all(&self.pool)
+        .await
+        .map_err(&err)?;
+        Ok(rows
+            .into_iter()
+            .map(|r| StudyRow {
+                id: r.get("id"),
+                name: r.get("name"),
+                spec_toml: r.get("spec_toml"),
+                created_at: r.get("created_at"),
+                finished_at: r.get("finished_at"),
+                code_version: r.get("code_version"),
+                pending: r.try_get::<Option<i64>, _>("pending").ok().flatten().unwrap_or(0),
+                running: r.try_get::<Option<i64>, _>("running").ok().flatten().unwrap_or(0),
+                done: r.try_get::<Option<i64>, _>("done").ok().flatten().unwrap_or(0),
+                failed: r.try_get::<Option<i64>, _>("failed").ok().flatten().unwrap_or(0),
+            })
+            .collect())
+    }
+
+    /// The study called `name`.
+    pub async fn study(&self, name: &str) -> Result<StudyRow, StudyError> {
+        self.studies().await?.into_iter().find(|s| s.name == name).ok_or_else(|| StudyError::UnknownStudy(name.to_string()))
+    }
+
+    /// Every run of a study with parameters and metrics.
+    pub async fn runs(&self, study_id: i64) -> Result<Vec<RunRow>, StudyError> {
+        let err = self.err();
+        let cols: Vec<String> = Metric::ALL.iter().map(|m| format!("r.{}", m.column())).collect();
+        let rows = sqlx::query(&format!(
+            "SELECT r.id, r.design_index, r.sample_index, r.uncertain_json, d.parameters_json, r.status, r.error, \
+             r.backward_whirl, r.wall_time_s, {} FROM runs r JOIN design_points d \
+             ON d.study_id = r.study_id AND d.design_index = r.design_index \
+             WHERE r.study_id = ? ORDER BY r.design_index, r.sample_index",
+            cols.join(", ")
+        ))
+        .bind(study_id)
+        .fetch_all(&self.pool)
+        .await
+        .map_err(&err)?;
+        rows.into_iter()
+            .map(|r| {
+                Ok(RunRow {
+                    id: r.get("id"),
+                    design_index: r.get("design_index"),
+                    sample_index: r.get("sample_index"),
+                    design: Assignment::from_json(r.get("parameters_json")).map_err(StudyError::Query)?,
+                    sample: Assignment::from_json(r.get("uncertain_json")).map_err(StudyError::Query)?,
+                    status: r.get("status"),
+                    error: r.get("error"),
+                    metrics: MetricValues(Metric::ALL.iter().map(|&m| (m, r.get::<Option<f64>, _>(m.column()))).collect()),
+                    backward_whirl: r.get::<Option<bool>, _>("backward_whirl"),
+                    wall_time_s: r.get("wall_time_s"),
+                })
+            })
+            .collect()
+    }
+
+    /// Deletes a study and everything stored with it.
+    pub async fn delete(&self, name: &str) -> Result<bool, StudyError> {
+        let err = self.err();
+        let id = match sqlx::query("SELECT id FROM studies WHERE name = ?").bind(name).fetch_optional(&self.pool).await.map_err(&err)? {
+            Some(r) => r.get::<i64, _>("id"),
+            None => return Ok(false),
+        };
+        let mut tx = self.pool.begin().await.map_err(&err)?;
+        for table in ["histories WHERE run_id IN (SELECT id FROM runs WHERE study_id = ?)", "runs WHERE study_id = ?", "design_points WHERE study_id = ?", "studies WHERE id = ?"] {
+            sqlx::query(&format!("DELETE FROM {table}")).bind(id).execute(&mut *tx).await.map_err(&err)?;
+        }
+        tx.commit().await.map_err(&err)?;
+        Ok(true)
+    }
+}
