@@ -11,8 +11,11 @@ fn main() {
         Ok(()) => {}
         Err(e) => {
             eprintln!("error: {e:#}");
-            let bad_input = e.chain().any(|c| c.downcast_ref::<catcher::case::CaseError>().is_some())
-                || e.downcast_ref::<cli::UsageError>().is_some();
+            let bad_input = e.chain().any(|c| {
+                c.downcast_ref::<catcher::case::CaseError>().is_some()
+                    || c.downcast_ref::<cli::UsageError>().is_some()
+                    || c.downcast_ref::<catcher::study::StudyError>().is_some_and(|s| s.is_bad_input())
+            });
             std::process::exit(if bad_input { 2 } else { 1 });
         }
     }

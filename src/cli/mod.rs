@@ -3,6 +3,7 @@
 mod bench;
 mod modes;
 mod simulate;
+mod study;
 
 use std::path::PathBuf;
 
@@ -25,6 +26,13 @@ pub enum Command {
     Modes(modes::Args),
     /// Measure simulation speed on a case.
     Bench(bench::Args),
+    /// Run, list, show and delete studies.
+    #[command(subcommand)]
+    Study(study::StudyCommand),
+    /// The Pareto front of a study.
+    Pareto(study::ParetoArgs),
+    /// Green-region design map of a study over two parameters.
+    Map(study::MapArgs),
 }
 
 /// Bad command-line input (exit status 2).
@@ -55,6 +63,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(a) => simulate::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Study(c) => study::run(c),
+        Command::Pareto(a) => study::pareto(a),
+        Command::Map(a) => study::map(a),
     }
 }
 

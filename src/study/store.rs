@@ -374,3 +374,13 @@ impl Store {
         Ok(true)
     }
 }
+
+/// Runs a store future to completion on a private current-thread runtime,
+/// for callers (the CLI) that are not async.
+pub fn blocking<T>(future: impl std::future::Future<Output = T>) -> T {
+    tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .expect("a current-thread tokio runtime can always be built")
+        .block_on(future)
+}

@@ -1,0 +1,394 @@
+//! `catcher study run|list|show|delete`, `catcher pareto`, `catcher map`.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Subcommand;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use catcher::report::{write_map_plots, write_pareto_plot};
+use catcher::study::aggregate::{DesignResult, Senses, designs};
+use catcher::study::map::build_map;
+use catcher::study::metrics::Metric;
+use catcher::study::pareto::front;
+use catcher::study::runner::{LoadedStudy, RunOptions, run_study};
+use catcher::study::spec::{Sense, StudySpec};
+use catcher::study::store::{RunRow, Store, StudyRow, blocking};
+
+use super::UsageError;
+
+#[derive(clap::Args, Debug)]
+pub struct DbArg {
+    /// Study database (SQLite file; created if missing).
+    #[arg(long, default_value = "catcher.db")]
+    pub db: PathBuf,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum StudyCommand {
+    /// Run (or resume) a study: every design × uncertain sample, on all cores.
+    Run {
+        /// Study file (TOML).
+        study: PathBuf,
+        #[command(flatten)]
+        db: DbArg,
+        /// Worker threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        jobs: usize,
+        /// Also rerun runs that failed before.
+        #[arg(long)]
+        retry_failed: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// List the studies in the database.
+    List {
+        #[command(flatten)]
+        db: DbArg,
+    },
+    /// Status counts, best designs and constraint violations of a study.
+    Show {
+        name: String,
+        #[command(flatten)]
+        db: DbArg,
+        /// How many designs to list.
+        #[arg(long, default_value_t = 10)]
+        top: usize,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Delete a study and its runs.
+    Delete {
+        name: String,
+        #[command(flatten)]
+        db: DbArg,
+    },
+}
+
+/// The study's stored spec, designs and runs.
+struct Loaded {
+    row: StudyRow,
+    spec: StudySpec,
+    runs: Vec<RunRow>,
+    designs: Vec<DesignResult>,
+    senses: Senses,
+}
+
+fn load(db: &PathBuf, name: &str) -> anyhow::Result<Loaded> {
+    if !db.exists() {
+        return Err(UsageError(format!("database '{}' does not exist (run `catcher study run` first, or pass --db)", db.display())).into());
+    }
+    let (row, runs) = blocking(async {
+        let store = Store::open(db).await?;
+        let row = store.study(name).await?;
+        let runs = store.runs(row.id).await?;
+        Ok::<_, catcher::study::StudyError>((row, runs))
+    })?;
+    let spec = StudySpec::parse(&row.spec_toml, name)?;
+    let (goals, limits) = (spec.goals()?, spec.limits()?);
+    let senses = Senses::new(&goals, &limits);
+    let designs = designs(&runs, spec.aggregate.robust, &senses, &limits);
+    Ok(Loaded { row, spec, runs, designs, senses })
+}
+
+fn fmt(v: Option<f64>) -> String {
+    v.map_or("–".into(), |v| if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-3) { format!("{v:.3e}") } else { format!("{v:.4}") })
+}
+
+/// Orders designs best-first: feasible first, then by the first objective.
+fn best_first(l: &Loaded) -> Vec<&DesignResult> {
+    let goal = l.spec.goals().ok().and_then(|g| g.first().copied());
+    let mut d: Vec<&DesignResult> = l.designs.iter().collect();
+    d.sort_by(|a, b| {
+        b.feasible.cmp(&a.feasible).then_with(|| match goal {
+            Some(g) => {
+                let key = |x: &DesignResult| {
+                    let v = x.metrics.get(g.metric).unwrap_or(f64::NAN);
+                    if g.sense == Sense::Minimize { v } else { -v }
+                };
+                key(a).total_cmp(&key(b))
+            }
+            None => a.design_index.cmp(&b.design_index),
+        })
+    });
+    d
+}
+
+fn print_designs(l: &Loaded, top: usize) {
+    let params: Vec<String> = l.designs.first().map_or(vec![], |d| d.parameters.0.iter().map(|p| p.0.clone()).collect());
+    let mut shown: Vec<Metric> = l.spec.goals().unwrap_or_default().iter().map(|g| g.metric).collect();
+    for c in l.spec.limits().unwrap_or_default() {
+        if !shown.contains(&c.metric) {
+            shown.push(c.metric);
+        }
+    }
+    if shown.is_empty() {
+        shown = vec![Metric::PeakContactForceN, Metric::MaxDeflectionRatio];
+    }
+    let header: Vec<String> = std::iter::once("design".to_string())
+        .chain(params.iter().cloned())
+        .chain(shown.iter().map(|m| m.column().to_string()))
+        .chain(["feasible".to_string()])
+        .collect();
+    println!("  {}", header.join("  "));
+    for d in best_first(l).into_iter().take(top) {
+        let mut row = vec![format!("{:>6}", d.design_index)];
+        row.extend(d.parameters.0.iter().map(|p| fmt(Some(p.1))));
+        row.extend(shown.iter().map(|&m| fmt(d.metrics.get(m))));
+        row.push(if d.feasible { "yes".into() } else { format!("no: {}", d.violations.join("; ")) });
+        println!("  {}", row.join("  "));
+    }
+}
+
+pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
+    match cmd {
+        StudyCommand::Run { study, db, jobs, retry_failed, quiet } => {
+            let loaded = LoadedStudy::read(&study)?;
+            let name = loaded.spec.study.name.clone();
+            let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
+            bar.set_style(
+                ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs, {elapsed_precise} eta {eta}")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            bar.set_message(format!("study {name}"));
+            let progress = |done: usize, todo: usize| {
+                bar.set_length(todo as u64);
+                bar.set_position(done as u64);
+            };
+            let options = RunOptions { db: db.db.clone(), jobs, retry_failed };
+            let report = run_study(&loaded, &options, &progress)?;
+            bar.finish_and_clear();
+            println!(
+                "study {}: {} runs ({} designs × {} samples); {} already done, {} simulated now ({} failed) in {:.1} s",
+                report.study,
+                report.total_runs,
+                loaded.plan.designs.len(),
+                loaded.plan.samples.len(),
+                report.already_done,
+                report.simulated,
+                report.failed,
+                report.wall_time_s
+            );
+            let l = load(&db.db, &name)?;
+            let feasible = l.designs.iter().filter(|d| d.feasible).count();
+            println!("  {} of {} designs feasible; results in {}", feasible, l.designs.len(), db.db.display());
+            print_designs(&l, 5);
+            if let Ok(goals) = l.spec.goals() {
+                if goals.len() >= 2 {
+                    let entries = front(&l.designs, (goals[0].metric, goals[0].sense), (goals[1].metric, goals[1].sense));
+                    println!("  Pareto front ({} vs {}): {} designs", goals[0].metric.column(), goals[1].metric.column(), entries.iter().filter(|e| e.on_front).count());
+                }
+            }
+            let failures: Vec<&RunRow> = l.runs.iter().filter(|r| r.status == "failed").collect();
+            for r in failures.iter().take(5) {
+                println!("  failed run (design {}, sample {}): {}", r.design_index, r.sample_index, r.error.as_deref().unwrap_or("?"));
+            }
+            if !report.complete {
+                anyhow::bail!("study {} is not complete; rerun to resume", report.study);
+            }
+            Ok(())
+        }
+        StudyCommand::List { db } => {
+            if !db.db.exists() {
+                println!("no studies ({} does not exist)", db.db.display());
+                return Ok(());
+            }
+            let rows = blocking(async { Store::open(&db.db).await?.studies().await })?;
+            if rows.is_empty() {
+                println!("no studies in {}", db.db.display());
+            }
+            for s in rows {
+                println!(
+                    "{:<24} created {}  {}  done {} failed {} pending {} running {}",
+                    s.name,
+                    s.created_at,
+                    s.finished_at.as_ref().map_or("unfinished".to_string(), |f| format!("finished {f}")),
+                    s.done,
+                    s.failed,
+                    s.pending,
+                    s.running
+                );
+            }
+            Ok(())
+        }
+        StudyCommand::Show { name, db, top, json } => {
+            let l = load(&db.db, &name)?;
+            if json {
+                let out = serde_json::json!({
+                    "study": l.row.name, "created_at": l.row.created_at, "finished_at": l.row.finished_at,
+                    "code_version": l.row.code_version,
+                    "runs": {"done": l.row.done, "failed": l.row.failed, "pending": l.row.pending, "running": l.row.running},
+                    "designs": best_first(&l).into_iter().take(top).collect::<Vec<_>>(),
+                });
+                println!("{}", serde_json::to_string_pretty(&out)?);
+                return Ok(());
+            }
+            println!("study {} (created {}, code {})", l.row.name, l.row.created_at, l.row.code_version);
+            if !l.spec.study.description.is_empty() {
+                println!("  {}", l.spec.study.description);
+            }
+            println!("  runs: {} done, {} failed, {} pending, {} running", l.row.done, l.row.failed, l.row.pending, l.row.running);
+            let feasible = l.designs.iter().filter(|d| d.feasible).count();
+            println!("  designs: {} ({} feasible), robust aggregate: {:?}", l.designs.len(), feasible, l.spec.aggregate.robust);
+            print_designs(&l, top);
+            let _ = &l.senses;
+            Ok(())
+        }
+        StudyCommand::Delete { name, db } => {
+            let deleted = blocking(async { Store::open(&db.db).await?.delete(&name).await })?;
+            if !deleted {
+                return Err(catcher::study::StudyError::UnknownStudy(name).into());
+            }
+            println!("deleted study {name}");
+            Ok(())
+        }
+    }
+}
+
+#[derive(clap::Args, Debug)]
+pub struct ParetoArgs {
+    /// Study name.
+    pub name: String,
+    #[command(flatten)]
+    pub db: DbArg,
+    /// Metric on the x axis (default: the study's first objective).
+    #[arg(long)]
+    pub x: Option<String>,
+    /// Metric on the y axis (default: the study's second objective).
+    #[arg(long)]
+    pub y: Option<String>,
+    /// Include dominated and infeasible designs.
+    #[arg(long)]
+    pub all: bool,
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    #[arg(long)]
+    pub csv: bool,
+    /// Also write pareto.svg and pareto.png into this directory.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+fn axis(l: &Loaded, given: Option<&str>, k: usize, flag: &str) -> anyhow::Result<(Metric, Sense)> {
+    let goals = l.spec.goals()?;
+    let metric = match given {
+        Some(name) => Metric::parse(name).ok_or_else(|| {
+            UsageError(format!(
+                "{flag}: unknown metric '{name}', expected one of {}",
+                Metric::ALL.iter().map(|m| m.column()).collect::<Vec<_>>().join(", ")
+            ))
+        })?,
+        None => goals.get(k).map(|g| g.metric).ok_or_else(|| UsageError(format!("the study has fewer than {} objectives: give {flag}", k + 1)))?,
+    };
+    Ok((metric, l.senses.of(metric)))
+}
+
+pub fn pareto(a: ParetoArgs) -> anyhow::Result<()> {
+    let l = load(&a.db.db, &a.name)?;
+    let x = axis(&l, a.x.as_deref(), 0, "--x")?;
+    let y = axis(&l, a.y.as_deref(), 1, "--y")?;
+    for (m, flag) in [(x.0, "--x"), (y.0, "--y")] {
+        if l.designs.iter().all(|d| d.metrics.get(m).is_none()) {
+            return Err(UsageError(format!(
+                "{flag}: metric {} is not available in study '{}' (its bearing model does not compute it)",
+                m.column(),
+                a.name
+            ))
+            .into());
+        }
+    }
+    let entries = front(&l.designs, x, y);
+    if let Some(dir) = &a.plot {
+        std::fs::create_dir_all(dir)?;
+        for p in write_pareto_plot(dir, &a.name, &entries, x.0, y.0).map_err(|e| anyhow::anyhow!("{e}"))? {
+            eprintln!("wrote {}", p.display());
+        }
+    }
+    let shown: Vec<_> = entries.iter().filter(|e| a.all || e.on_front).collect();
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&serde_json::json!({"study": a.name, "x": x.0.column(), "y": y.0.column(), "designs": shown}))?);
+        return Ok(());
+    }
+    let params: Vec<String> = l.designs.first().map_or(vec![], |d| d.parameters.0.iter().map(|p| p.0.clone()).collect());
+    let sep = if a.csv { "," } else { "  " };
+    let mut header = vec!["design".to_string()];
+    header.extend(params.iter().cloned());
+    header.extend([x.0.column().to_string(), y.0.column().to_string(), "feasible".into(), "rank".into(), "on_front".into()]);
+    println!("{}", header.join(sep));
+    for e in shown {
+        let mut row = vec![e.design.design_index.to_string()];
+        row.extend(e.design.parameters.0.iter().map(|p| format!("{}", p.1)));
+        row.extend([
+            e.x.map_or(String::new(), |v| format!("{v}")),
+            e.y.map_or(String::new(), |v| format!("{v}")),
+            e.design.feasible.to_string(),
+            e.rank.map_or(String::new(), |r| r.to_string()),
+            e.on_front.to_string(),
+        ]);
+        println!("{}", row.join(sep));
+    }
+    Ok(())
+}
+
+#[derive(clap::Args, Debug)]
+pub struct MapArgs {
+    /// Study name.
+    pub name: String,
+    #[command(flatten)]
+    pub db: DbArg,
+    /// Parameter (design or uncertain path) on the x axis.
+    #[arg(long)]
+    pub x: String,
+    /// Parameter on the y axis.
+    #[arg(long)]
+    pub y: String,
+    /// Output directory.
+    #[arg(long, default_value = "map")]
+    pub out: PathBuf,
+}
+
+pub fn map(a: MapArgs) -> anyhow::Result<()> {
+    let l = load(&a.db.db, &a.name)?;
+    let grid = build_map(&a.name, &l.runs, &a.x, &a.y, l.spec.aggregate.robust, &l.senses, &l.spec.limits()?)?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
+    let mut fields: Vec<Metric> = l.spec.goals()?.iter().map(|g| g.metric).collect();
+    for c in l.spec.limits()? {
+        if !fields.contains(&c.metric) {
+            fields.push(c.metric);
+        }
+    }
+    fields.retain(|&m| grid.cells.iter().flatten().any(|c| c.metrics.get(m).is_some()));
+    std::fs::write(a.out.join("map.json"), serde_json::to_string_pretty(&grid)? + "\n")?;
+    let mut csv = format!("{},{},runs,failed_runs,feasible", grid.x_param, grid.y_param);
+    for m in Metric::ALL {
+        csv.push_str(&format!(",{}", m.column()));
+    }
+    csv.push_str(",violations\n");
+    for c in grid.cells.iter().flatten() {
+        csv.push_str(&format!("{},{},{},{},{}", c.x, c.y, c.runs, c.failed_runs, c.feasible));
+        for m in Metric::ALL {
+            csv.push_str(&format!(",{}", c.metrics.get(m).map_or(String::new(), |v| v.to_string())));
+        }
+        csv.push_str(&format!(",\"{}\"\n", c.violations.join("; ").replace('"', "'")));
+    }
+    std::fs::write(a.out.join("map.csv"), csv)?;
+    let mut written = write_map_plots(&a.out, &grid, &fields).map_err(|e| anyhow::anyhow!("{e}"))?;
+    if let Ok(goals) = l.spec.goals() {
+        if goals.len() >= 2 {
+            let entries = front(&l.designs, (goals[0].metric, goals[0].sense), (goals[1].metric, goals[1].sense));
+            if let Ok(p) = write_pareto_plot(&a.out, &a.name, &entries, goals[0].metric, goals[1].metric) {
+                written.extend(p);
+            }
+        }
+    }
+    let feasible = grid.cells.iter().flatten().filter(|c| c.feasible).count();
+    let cells = grid.cells.iter().flatten().count();
+    println!("map of {} over {} × {}: {} of {} cells meet every constraint", a.name, a.x, a.y, feasible, cells);
+    println!("  wrote {}/map.json, {}/map.csv", a.out.display(), a.out.display());
+    for p in written {
+        println!("  wrote {}", p.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,191 @@
+//! Plots of a study: the green-region map (Fig. 62), field maps of single
+//! metrics, and the Pareto plot. Each as SVG and PNG.
+
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use crate::study::map::MapGrid;
+use crate::study::metrics::Metric;
+use crate::study::pareto::ParetoEntry;
+
+use super::png::svg_to_png;
+
+type PlotResult = Result<Vec<PathBuf>, Box<dyn std::error::Error>>;
+
+const GREEN: RGBColor = RGBColor(120, 200, 120);
+const RED: RGBColor = RGBColor(240, 170, 160);
+const GREY: RGBColor = RGBColor(220, 220, 220);
+
+fn short(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e4 || v.abs() < 1e-2 {
+        format!("{v:.2e}")
+    } else {
+        let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 4) as usize;
+        let s = format!("{v:.digits$}");
+        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+    }
+}
+
+/// Short label of a metric for cell text.
+fn label(m: Metric) -> &'static str {
+    match m {
+        Metric::LifeDrops => "life",
+        Metric::PeakContactForceN => "F [N]",
+        Metric::MaxDeflectionRatio => "DR",
+        Metric::MaxPenetrationM => "pen [m]",
+        Metric::BackwardWhirlDurationS => "BW [s]",
+        Metric::MinWhirlFrequencyHz => "whirl [Hz]",
+        Metric::MaxTemperatureRiseK => "dT [K]",
+    }
+}
+
+/// Blue → yellow colour scale on t ∈ [0, 1].
+fn scale_color(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let lerp = |a: f64, b: f64| (a + (b - a) * t) as u8;
+    RGBColor(lerp(40.0, 250.0), lerp(60.0, 220.0), lerp(150.0, 60.0))
+}
+
+fn save_both(svg: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let png = svg.with_extension("png");
+    svg_to_png(svg, &png, 1.5)?;
+    Ok(vec![svg.to_path_buf(), png])
+}
+
+/// Draws a cell grid; `fill` gives each cell's colour and text lines.
+fn grid_chart(
+    path: &Path,
+    title: &str,
+    grid: &MapGrid,
+    fill: &dyn Fn(usize) -> Option<(RGBColor, Vec<String>, bool)>,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (nx, ny) = (grid.x_values.len(), grid.y_values.len());
+    let root = SVGBackend::new(path, (160 + 150 * nx as u32, 140 + 80 * ny as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 14))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(90)
+        .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)?;
+    let xs = grid.x_values.clone();
+    let ys = grid.y_values.clone();
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(nx * 2 + 1)
+        .y_labels(ny * 2 + 1)
+        .x_label_formatter(&|v| {
+            let i = (*v - 0.5).round();
+            if (v - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < xs.len() { short(xs[i as usize]) } else { String::new() }
+        })
+        .y_label_formatter(&|v| {
+            let i = (*v - 0.5).round();
+            if (v - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < ys.len() { short(ys[i as usize]) } else { String::new() }
+        })
+        .x_desc(grid.x_param.as_str())
+        .y_desc(grid.y_param.as_str())
+        .draw()?;
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let k = iy * nx + ix;
+            let (x0, y0) = (ix as f64, iy as f64);
+            let Some((color, lines, infeasible)) = fill(k) else {
+                chart.draw_series([Rectangle::new([(x0, y0), (x0 + 1.0, y0 + 1.0)], GREY.filled())])?;
+                continue;
+            };
+            chart.draw_series([Rectangle::new([(x0 + 0.02, y0 + 0.02), (x0 + 0.98, y0 + 0.98)], color.filled())])?;
+            if infeasible {
+                let cross = BLACK.mix(0.35).stroke_width(1);
+                chart.draw_series([PathElement::new(vec![(x0 + 0.08, y0 + 0.08), (x0 + 0.92, y0 + 0.92)], cross)])?;
+                chart.draw_series([PathElement::new(vec![(x0 + 0.08, y0 + 0.92), (x0 + 0.92, y0 + 0.08)], cross)])?;
+            }
+            for (j, line) in lines.iter().enumerate() {
+                let yy = y0 + 0.62 - 0.22 * j as f64;
+                chart.draw_series([Text::new(line.clone(), (x0 + 0.08, yy), ("sans-serif", 13).into_font().color(&BLACK))])?;
+            }
+        }
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// `map.svg/png` (green region) plus `field_<metric>.svg/png` for each field.
+pub fn write_map_plots(dir: &Path, grid: &MapGrid, fields: &[Metric]) -> PlotResult {
+    let mut written = Vec::new();
+    let green = dir.join("map.svg");
+    let title = format!("{}: green = meets every constraint, × = violates one", grid.study);
+    grid_chart(&green, &title, grid, &|k| {
+        grid.cells[k].as_ref().map(|c| {
+            let lines = fields.iter().map(|&f| format!("{} {}", label(f), c.metrics.get(f).map_or("–".into(), short))).collect();
+            (if c.feasible { GREEN } else { RED }, lines, !c.feasible)
+        })
+    })?;
+    written.extend(save_both(&green)?);
+    for &f in fields {
+        let vals: Vec<f64> = grid.cells.iter().flatten().filter_map(|c| c.metrics.get(f)).collect();
+        if vals.is_empty() {
+            continue;
+        }
+        let log = f == Metric::LifeDrops && vals.iter().all(|v| *v > 0.0);
+        let tr = |v: f64| if log { v.log10() } else { v };
+        let (lo, hi) = vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(tr(v)), b.max(tr(v))));
+        let path = dir.join(format!("field_{}.svg", f.column()));
+        grid_chart(&path, &format!("{}: {}{} (× = violates a constraint)", grid.study, f.column(), if log { ", log scale" } else { "" }), grid, &|k| {
+            grid.cells[k].as_ref().map(|c| {
+                let v = c.metrics.get(f);
+                let color = v.map_or(GREY, |v| scale_color(if hi > lo { (tr(v) - lo) / (hi - lo) } else { 0.5 }));
+                (color, vec![v.map_or("–".into(), short)], !c.feasible)
+            })
+        })?;
+        written.extend(save_both(&path)?);
+    }
+    Ok(written)
+}
+
+/// `pareto.svg/png`: every design in (x, y), feasible and infeasible marked, the front joined.
+pub fn write_pareto_plot(dir: &Path, study: &str, entries: &[ParetoEntry], x: Metric, y: Metric) -> PlotResult {
+    let path = dir.join("pareto.svg");
+    let pts: Vec<(f64, f64)> = entries.iter().filter_map(|e| Some((e.x?, e.y?))).collect();
+    if pts.is_empty() {
+        return Err(format!("no design of '{study}' has both {} and {}", x.column(), y.column()).into());
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p.0), a.1.max(p.0), a.2.min(p.1), a.3.max(p.1))
+    });
+    let px = ((x1 - x0) * 0.08).max(1e-9 * x1.abs().max(1.0));
+    let py = ((y1 - y0) * 0.08).max(1e-9 * y1.abs().max(1.0));
+    (x0, x1, y0, y1) = (x0 - px, x1 + px, y0 - py, y1 + py);
+    let root = SVGBackend::new(&path, (800, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("{study}: Pareto front"), ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart.configure_mesh().x_desc(x.column()).y_desc(y.column()).draw()?;
+    let infeasible: Vec<(f64, f64)> = entries.iter().filter(|e| e.rank.is_none()).filter_map(|e| Some((e.x?, e.y?))).collect();
+    let dominated: Vec<(f64, f64)> = entries.iter().filter(|e| e.rank.is_some_and(|r| r > 0)).filter_map(|e| Some((e.x?, e.y?))).collect();
+    let mut front: Vec<(f64, f64)> = entries.iter().filter(|e| e.on_front).filter_map(|e| Some((e.x?, e.y?))).collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    chart
+        .draw_series(infeasible.iter().map(|&p| Cross::new(p, 5, RGBColor(200, 60, 50).stroke_width(2))))?
+        .label("infeasible")
+        .legend(|(x, y)| Cross::new((x + 8, y), 5, RGBColor(200, 60, 50).stroke_width(2)));
+    chart
+        .draw_series(dominated.iter().map(|&p| Circle::new(p, 4, RGBColor(120, 120, 120).filled())))?
+        .label("feasible, dominated")
+        .legend(|(x, y)| Circle::new((x + 8, y), 4, RGBColor(120, 120, 120).filled()));
+    chart.draw_series(LineSeries::new(front.clone(), GREEN.stroke_width(2)))?;
+    chart
+        .draw_series(front.iter().map(|&p| Circle::new(p, 6, RGBColor(30, 140, 40).filled())))?
+        .label("Pareto front")
+        .legend(|(x, y)| Circle::new((x + 8, y), 6, RGBColor(30, 140, 40).filled()));
+    chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
+    root.present()?;
+    save_both(&path)
+}
