@@ -1,0 +1,237 @@
+//! Studies end to end: run, resume after SIGKILL, concurrent readers, and
+//! maps that agree with the stored runs.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use catcher::study::metrics::Metric;
+use catcher::study::store::{RunRow, Store, blocking};
+
+fn catcher() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_catcher"))
+}
+
+/// A small study of the reference rotor: `n_k` stiffnesses × 2 frictions.
+fn write_study(dir: &Path, name: &str, n_k: usize, duration: f64) -> PathBuf {
+    let case = std::fs::canonicalize("studies/cases/ring-soft-mu035.toml").unwrap();
+    let text = format!(
+        r#"
+[study]
+name = "{name}"
+base_case = "{}"
+duration_s = {duration}
+
+[[design]]
+path = "bearing.support.stiffness_n_per_m"
+min = 1e8
+max = 1e9
+levels = {n_k}
+
+[[uncertain]]
+path = "bearing.friction.mu_dynamic"
+values = [0.1, 0.35]
+
+[[objective]]
+metric = "peak_contact_force_n"
+sense = "minimize"
+
+[[objective]]
+metric = "max_deflection_ratio"
+sense = "minimize"
+
+[[constraint]]
+metric = "deflection_ratio"
+max = 0.25
+"#,
+        case.display()
+    );
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn runs(db: &Path, name: &str) -> Vec<RunRow> {
+    blocking(async {
+        let store = Store::open(db).await.unwrap();
+        let s = store.study(name).await.unwrap();
+        store.runs(s.id).await.unwrap()
+    })
+}
+
+#[test]
+fn a_study_runs_and_its_map_agrees_with_the_stored_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write_study(dir.path(), "small", 2, 0.03);
+    let db = dir.path().join("c.db");
+    let out = catcher().args(["study", "run", "--quiet", "--jobs", "2"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = runs(&db, "small");
+    assert_eq!(rows.len(), 4);
+    assert!(rows.iter().all(|r| r.status == "done"));
+    assert!(rows.iter().all(|r| r.metrics.get(Metric::PeakContactForceN).unwrap() > 0.0));
+
+    let map_dir = dir.path().join("map");
+    let out = catcher()
+        .args(["map", "small", "--x", "bearing.support.stiffness_n_per_m", "--y", "bearing.friction.mu_dynamic", "--out"])
+        .arg(&map_dir)
+        .arg("--db")
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let grid: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(map_dir.join("map.json")).unwrap()).unwrap();
+    let cells = grid["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 4, "2 stiffnesses × 2 frictions, one run per cell");
+    for cell in cells {
+        let (x, y) = (cell["x"].as_f64().unwrap(), cell["y"].as_f64().unwrap());
+        let run = rows
+            .iter()
+            .find(|r| r.design.get("bearing.support.stiffness_n_per_m") == Some(x) && r.sample.get("bearing.friction.mu_dynamic") == Some(y))
+            .expect("every cell comes from a stored run");
+        let stored_f = run.metrics.get(Metric::PeakContactForceN).unwrap();
+        let stored_dr = run.metrics.get(Metric::MaxDeflectionRatio).unwrap();
+        let cell_metric = |m: &str| {
+            cell["metrics"].as_array().unwrap().iter().find(|p| p[0] == m).and_then(|p| p[1].as_f64())
+        };
+        assert_eq!(cell_metric("peak_contact_force_n"), Some(stored_f));
+        assert_eq!(cell["feasible"].as_bool(), Some(stored_dr <= 0.25));
+    }
+    for f in ["map.svg", "map.png", "map.csv", "field_peak_contact_force_n.png", "pareto.svg", "pareto.png"] {
+        assert!(map_dir.join(f).exists(), "{f}");
+    }
+
+    let out = catcher().args(["pareto", "small", "--all", "--json", "--db"]).arg(&db).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["designs"].as_array().unwrap().len(), 2);
+
+    // Running it again is a no-op: everything is done.
+    let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("4 already done, 0 simulated now"), "{}", String::from_utf8_lossy(&out.stdout));
+}
+
+#[test]
+fn a_killed_study_resumes_with_every_run_once_and_the_same_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write_study(dir.path(), "resume", 6, 0.25);
+    let (killed_db, clean_db) = (dir.path().join("killed.db"), dir.path().join("clean.db"));
+
+    let mut child = catcher()
+        .args(["study", "run", "--quiet", "--jobs", "1"])
+        .arg(&study)
+        .arg("--db")
+        .arg(&killed_db)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill (SIGKILL) once some, but not all, runs are committed.
+    let started = Instant::now();
+    loop {
+        std::thread::sleep(Duration::from_millis(50));
+        let done = if killed_db.exists() {
+            blocking(async {
+                let Ok(store) = Store::open(&killed_db).await else { return 0 };
+                let Ok(s) = store.study("resume").await else { return 0 };
+                s.done
+            })
+        } else {
+            0
+        };
+        if done >= 3 {
+            break;
+        }
+        assert!(child.try_wait().unwrap().is_none(), "the study finished before it could be killed");
+        assert!(started.elapsed() < Duration::from_secs(120));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let partial = runs(&killed_db, "resume");
+    let done_before = partial.iter().filter(|r| r.status == "done").count();
+    assert!(done_before >= 3 && done_before < 12, "{done_before}");
+
+    let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&killed_db).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&clean_db).output().unwrap();
+    assert!(out.status.success());
+
+    let (resumed, clean) = (runs(&killed_db, "resume"), runs(&clean_db, "resume"));
+    assert_eq!(resumed.len(), 12);
+    assert_eq!(clean.len(), 12);
+    let mut keys: Vec<_> = resumed.iter().map(|r| (r.design_index, r.sample_index)).collect();
+    keys.dedup();
+    assert_eq!(keys.len(), 12, "every run exactly once");
+    for (a, b) in resumed.iter().zip(&clean) {
+        assert_eq!(a.status, "done");
+        assert_eq!((a.design_index, a.sample_index), (b.design_index, b.sample_index));
+        assert_eq!(a.metrics, b.metrics, "deterministic results for run {:?}", (a.design_index, a.sample_index));
+    }
+    // Results committed before the kill were kept as they were.
+    for p in partial.iter().filter(|r| r.status == "done") {
+        assert_eq!(resumed.iter().find(|r| r.id == p.id).unwrap().metrics, p.metrics);
+    }
+}
+
+#[test]
+fn a_reader_polls_the_database_while_a_study_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write_study(dir.path(), "busy", 4, 0.04);
+    let db = dir.path().join("busy.db");
+    let mut child = catcher()
+        .args(["study", "run", "--quiet", "--jobs", "2"])
+        .arg(&study)
+        .arg("--db")
+        .arg(&db)
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut polls = 0;
+    let mut seen_done = vec![];
+    while child.try_wait().unwrap().is_none() {
+        if db.exists() {
+            let result = blocking(async {
+                let store = Store::open(&db).await?;
+                match store.study("busy").await {
+                    Ok(s) => store.runs(s.id).await.map(|r| r.iter().filter(|x| x.status == "done").count()),
+                    Err(catcher::study::StudyError::UnknownStudy(_)) => Ok(0),
+                    Err(e) => Err(e),
+                }
+            });
+            let done = result.expect("a reader must never see an error");
+            seen_done.push(done);
+            polls += 1;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(child.wait().unwrap().success());
+    assert!(polls > 3, "{polls}");
+    assert!(seen_done.windows(2).all(|w| w[0] <= w[1]), "counts only grow: {seen_done:?}");
+    assert_eq!(runs(&db, "busy").iter().filter(|r| r.status == "done").count(), 8);
+}
+
+#[test]
+fn bad_study_files_and_names_give_status_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[study]\nname = \"x\"\nbase_case = \"nope.toml\"\n").unwrap();
+    let out = catcher().args(["study", "run"]).arg(&bad).arg("--db").arg(dir.path().join("x.db")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nope.toml"));
+
+    let study = write_study(dir.path(), "typo", 2, 0.01);
+    let text = std::fs::read_to_string(&study).unwrap().replace("bearing.support.stiffness_n_per_m", "bearing.support.stifness_n_per_m");
+    std::fs::write(&study, text).unwrap();
+    let out = catcher().args(["study", "run"]).arg(&study).arg("--db").arg(dir.path().join("x.db")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("stifness_n_per_m"));
+
+    let out = catcher().args(["study", "show", "nosuch", "--db"]).arg(dir.path().join("x.db")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("does not exist"));
+    // An existing database without that study.
+    blocking(async { Store::open(&dir.path().join("y.db")).await.unwrap() });
+    let out = catcher().args(["study", "show", "nosuch", "--db"]).arg(dir.path().join("y.db")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no study named 'nosuch'"));
+}
