@@ -141,3 +141,20 @@ fn the_system_reports_its_dimension_and_scales_consistently() {
     assert!(sys.n_modes() >= 8, "the reduced rotor keeps rigid-body and the first bending modes");
     let _ = Rk4 { step: 1e-6 };
 }
+
+#[test]
+fn a_partial_drop_with_the_amb_still_acting_deflects_less() {
+    // Table 13 style: the AMBs keep 7.15e6 N/m and 1e4 N·s/m during the drop.
+    let span = "drop.duration_s=0.05";
+    let failed = simulate_drop("f", case("ring-fixed-mu010", &[span]).model, &case("ring-fixed-mu010", &[span]).settings, &mut |_| {});
+    let c = case("ring-fixed-mu010", &[span, "amb.k_n_per_m=7.15e6", "amb.c_ns_per_m=1e4"]);
+    let partial = simulate_drop("p", c.model.clone(), &c.settings, &mut |_| {});
+    assert_eq!(partial.summary.status, DropStatus::Completed);
+    // The AMB springs carry part of the weight: the rotor lands later and softer.
+    let first = |s: &catcher::sim::DropSummary| s.bearings[0].first_contact_time_s.unwrap_or(f64::INFINITY);
+    assert!(first(&partial.summary) > first(&failed.summary));
+    assert!(partial.summary.peak_contact_force_n < failed.summary.peak_contact_force_n);
+    assert!(partial.summary.max_deflection_ratio < failed.summary.max_deflection_ratio);
+    // Static sag on the AMBs alone: m g / (2 k) = 1003 N / 1.43e7 N/m = 70 µm < 300 µm clearance: no contact at all.
+    assert!(partial.summary.peak_contact_force_n == 0.0, "{}", partial.summary.peak_contact_force_n);
+}
