@@ -2,6 +2,7 @@
 
 mod bench;
 mod modes;
+mod rainflow;
 mod simulate;
 mod study;
 
@@ -33,6 +34,8 @@ pub enum Command {
     Pareto(study::ParetoArgs),
     /// Green-region design map of a study over two parameters.
     Map(study::MapArgs),
+    /// Rainflow cycles and Miner damage of a stress history.
+    Rainflow(rainflow::Args),
 }
 
 /// Bad command-line input (exit status 2).
@@ -66,6 +69,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Study(c) => study::run(c),
         Command::Pareto(a) => study::pareto(a),
         Command::Map(a) => study::map(a),
+        Command::Rainflow(a) => rainflow::run(a),
     }
 }
 
