@@ -73,7 +73,7 @@ fn without_friction_or_damping_a_drop_conserves_energy() {
     );
     let mut model = c.model.clone();
     for b in &mut model.bearings {
-        let catcher::model::bearing::AuxBearing::Ring(r) = b;
+        let catcher::model::bearing::AuxBearing::Ring(r) = b else { panic!("ring case") };
         r.drag = catcher::model::bearing::DragTorque::none();
     }
     let sys = DropSystem::new(model, c.settings.modal_cutoff_hz);

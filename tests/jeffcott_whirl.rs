@@ -13,7 +13,7 @@
 use catcher::model::amb::MagneticBearing;
 use catcher::model::bearing::{AuxBearing, DragTorque, RingBearing};
 use catcher::model::component::Component;
-use catcher::model::contact::{LineContact, StribeckFriction};
+use catcher::model::contact::{LineContact, ShaftRaceContact, StribeckFriction};
 use catcher::model::material::Material;
 use catcher::model::rotor::{Disk, Dof, RayleighDamping, Rotor, TimoshenkoElement, dof_index};
 use catcher::model::support::{LinearMount, Support};
@@ -46,12 +46,14 @@ fn jeffcott(spin: f64) -> DropModel {
     let ring = RingBearing {
         name: "ring".into(),
         node: 1,
-        clearance: CLEARANCE,
-        shaft_radius: RADIUS,
+        shaft: ShaftRaceContact {
+            clearance: CLEARANCE,
+            shaft_radius: RADIUS,
+            contact,
+            friction: StribeckFriction { mu_static: 0.3, mu_dynamic: 0.3, epsilon_f: 1e3, delta_f: 0.0 },
+        },
         mass: 5.0,
         spin_inertia: 1e6, // a ring that does not turn: a stator
-        contact,
-        friction: StribeckFriction { mu_static: 0.3, mu_dynamic: 0.3, epsilon_f: 1e3, delta_f: 0.0 },
         drag: DragTorque::none(),
         support: Support::Fixed(LinearMount { stiffness: 1e10, damping: 1e4 }),
         gravity: 0.0,
@@ -89,7 +91,8 @@ fn rolling_backward_whirl_settles_at_minus_spin_times_r_over_c() {
     let spin = 2.0 * omega_n * CLEARANCE / RADIUS; // rolling whirl at about 2 ω_n
     let model = jeffcott(spin);
     let contact = match &model.bearings[0] {
-        AuxBearing::Ring(r) => r.contact,
+        AuxBearing::Ring(r) => r.shaft.contact,
+        AuxBearing::Ball(_) => unreachable!(),
     };
     let expected = rolling_whirl(spin, &contact);
     assert!(expected.abs() > 1.5 * omega_n);

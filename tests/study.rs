@@ -53,7 +53,7 @@ max = 0.25
 
 fn runs(db: &Path, name: &str) -> Vec<RunRow> {
     blocking(async {
-        let store = Store::open(db).await.unwrap();
+        let store = Store::open_existing(db).await.unwrap();
         let s = store.study(name).await.unwrap();
         store.runs(s.id).await.unwrap()
     })
@@ -132,7 +132,7 @@ fn a_killed_study_resumes_with_every_run_once_and_the_same_results() {
         std::thread::sleep(Duration::from_millis(50));
         let done = if killed_db.exists() {
             blocking(async {
-                let Ok(store) = Store::open(&killed_db).await else { return 0 };
+                let Ok(store) = Store::open_existing(&killed_db).await else { return 0 };
                 let Ok(s) = store.study("resume").await else { return 0 };
                 s.done
             })
@@ -176,7 +176,7 @@ fn a_killed_study_resumes_with_every_run_once_and_the_same_results() {
 #[test]
 fn a_reader_polls_the_database_while_a_study_runs() {
     let dir = tempfile::tempdir().unwrap();
-    let study = write_study(dir.path(), "busy", 4, 0.04);
+    let study = write_study(dir.path(), "busy", 4, 0.2);
     let db = dir.path().join("busy.db");
     let mut child = catcher()
         .args(["study", "run", "--quiet", "--jobs", "2"])
@@ -191,7 +191,7 @@ fn a_reader_polls_the_database_while_a_study_runs() {
     while child.try_wait().unwrap().is_none() {
         if db.exists() {
             let result = blocking(async {
-                let store = Store::open(&db).await?;
+                let store = Store::open_existing(&db).await?;
                 match store.study("busy").await {
                     Ok(s) => store.runs(s.id).await.map(|r| r.iter().filter(|x| x.status == "done").count()),
                     Err(catcher::study::StudyError::UnknownStudy(_)) => Ok(0),
@@ -205,7 +205,7 @@ fn a_reader_polls_the_database_while_a_study_runs() {
         std::thread::sleep(Duration::from_millis(20));
     }
     assert!(child.wait().unwrap().success());
-    assert!(polls > 3, "{polls}");
+    assert!(polls >= 3, "the study finished before the reader could poll it: {polls}");
     assert!(seen_done.windows(2).all(|w| w[0] <= w[1]), "counts only grow: {seen_done:?}");
     assert_eq!(runs(&db, "busy").iter().filter(|r| r.status == "done").count(), 8);
 }

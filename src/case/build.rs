@@ -2,8 +2,9 @@
 //! names the field, the value and what is allowed.
 
 use crate::model::amb::MagneticBearing;
-use crate::model::bearing::{AuxBearing, DragTorque, RingBearing};
-use crate::model::contact::{LineContact, StribeckFriction};
+use crate::model::bearing::{AuxBearing, BallBearing, DragTorque, RingBearing};
+use crate::model::component::Component;
+use crate::model::contact::{LineContact, PointContact, ShaftRaceContact, StribeckFriction};
 use crate::model::material::Material;
 use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor, TimoshenkoElement};
 use crate::model::support::{LinearMount, Support};
@@ -65,11 +66,17 @@ pub fn build(spec: &CaseSpec, default_name: &str) -> Result<BuiltCase, CaseError
 
     let mut bearings = Vec::new();
     for (i, b) in spec.bearing.iter().enumerate() {
-        let BearingSpec::Ring(r) = b;
-        let f = |name: &str| format!("bearing[{i}] '{}'.{name}", r.name);
-        if spec.bearing.iter().take(i).any(|o| o.name() == r.name) {
-            return Err(CaseError::invalid(f("name"), "is used by another bearing; names must be unique"));
+        if spec.bearing.iter().take(i).any(|o| o.name() == b.name()) {
+            return Err(CaseError::invalid(format!("bearing[{i}] '{}'.name", b.name()), "is used by another bearing; names must be unique"));
         }
+        let r = match b {
+            BearingSpec::Ring(r) => r,
+            BearingSpec::Ball(ball) => {
+                bearings.push(AuxBearing::Ball(build_ball(ball, i, &rotor, gravity)?));
+                continue;
+            }
+        };
+        let f = |name: &str| format!("bearing[{i}] '{}'.{name}", r.name);
         let at = node(&f("node"), r.node, n_nodes)?;
         let material = Material {
             youngs_modulus: positive(&f("e_pa"), r.e_pa)?,
@@ -78,53 +85,29 @@ pub fn build(spec: &CaseSpec, default_name: &str) -> Result<BuiltCase, CaseError
         };
         let shaft = rotor.elements[at.min(n_nodes - 2)].material;
         let width = positive(&f("width_mm"), r.width_mm)? * MM;
-        let fr = &r.friction;
-        let friction = StribeckFriction {
-            mu_static: non_negative(&f("friction.mu_static"), fr.mu_static)?,
-            mu_dynamic: non_negative(&f("friction.mu_dynamic"), fr.mu_dynamic)?,
-            epsilon_f: positive(&f("friction.epsilon_f_s_per_m"), fr.epsilon_f_s_per_m)?,
-            delta_f: non_negative(&f("friction.delta_f_s_per_m"), fr.delta_f_s_per_m)?,
-        };
-        let drag = match &r.drag {
-            None => DragTorque::none(),
-            Some(d) => DragTorque {
-                f0: non_negative(&f("drag.f0"), d.f0)?,
-                f1: non_negative(&f("drag.f1"), d.f1)?,
-                viscosity_cst: non_negative(&f("drag.viscosity_cst"), d.viscosity_cst)?,
-                pitch_diameter: positive(&f("drag.pitch_diameter_mm"), d.pitch_diameter_mm)? * MM,
-            },
-        };
-        let support = match &r.support {
-            SupportSpec::Fixed { stiffness_n_per_m, damping_ns_per_m } => Support::Fixed(LinearMount {
-                stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
-                damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
-            }),
-            SupportSpec::Spring { stiffness_n_per_m, damping_ns_per_m } => Support::Spring(LinearMount {
-                stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
-                damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
-            }),
-        };
+        let friction = build_friction(&r.friction, &f)?;
+        let drag = build_drag(r.drag.as_ref(), &f)?;
+        let support = build_support(&r.support, &f)?;
         bearings.push(AuxBearing::Ring(RingBearing {
             name: r.name.clone(),
             node: at,
-            clearance: positive(&f("clearance_mm"), r.clearance_mm)? * MM,
-            shaft_radius: rotor.surface_radius(at),
+            shaft: ShaftRaceContact {
+                clearance: positive(&f("clearance_mm"), r.clearance_mm)? * MM,
+                shaft_radius: rotor.surface_radius(at),
+                contact: LineContact {
+                    stiffness: LineContact::palmgren_stiffness(width, &shaft, &material),
+                    damping: non_negative(&f("contact_damping_s_per_m"), r.contact_damping_s_per_m)?,
+                },
+                friction,
+            },
             mass: positive(&f("mass_kg"), r.mass_kg)?,
             spin_inertia: positive(&f("spin_inertia_kg_m2"), r.spin_inertia_kg_m2)?,
-            contact: LineContact {
-                stiffness: LineContact::palmgren_stiffness(width, &shaft, &material),
-                damping: non_negative(&f("contact_damping_s_per_m"), r.contact_damping_s_per_m)?,
-            },
-            friction,
             drag,
             support,
             gravity,
         }));
     }
-    let max_clearance = bearings.iter().map(|b| match b {
-        AuxBearing::Ring(r) => r.clearance,
-    });
-    let max_clearance = max_clearance.fold(0.0, f64::max);
+    let max_clearance = bearings.iter().map(|b| b.clearance()).fold(0.0, f64::max);
 
     let mut ambs = Vec::new();
     for (i, a) in spec.amb.iter().enumerate() {
@@ -182,6 +165,130 @@ pub fn build(spec: &CaseSpec, default_name: &str) -> Result<BuiltCase, CaseError
         model: DropModel { rotor, bearings, ambs, imbalances, gravity, drop_speed },
         settings,
         spec: spec.clone(),
+    })
+}
+
+fn build_friction(fr: &FrictionSpec, f: &dyn Fn(&str) -> String) -> Result<StribeckFriction, CaseError> {
+    Ok(StribeckFriction {
+        mu_static: non_negative(&f("friction.mu_static"), fr.mu_static)?,
+        mu_dynamic: non_negative(&f("friction.mu_dynamic"), fr.mu_dynamic)?,
+        epsilon_f: positive(&f("friction.epsilon_f_s_per_m"), fr.epsilon_f_s_per_m)?,
+        delta_f: non_negative(&f("friction.delta_f_s_per_m"), fr.delta_f_s_per_m)?,
+    })
+}
+
+fn build_drag(d: Option<&DragSpec>, f: &dyn Fn(&str) -> String) -> Result<DragTorque, CaseError> {
+    Ok(match d {
+        None => DragTorque::none(),
+        Some(d) => DragTorque {
+            f0: non_negative(&f("drag.f0"), d.f0)?,
+            f1: non_negative(&f("drag.f1"), d.f1)?,
+            viscosity_cst: non_negative(&f("drag.viscosity_cst"), d.viscosity_cst)?,
+            pitch_diameter: positive(&f("drag.pitch_diameter_mm"), d.pitch_diameter_mm)? * MM,
+        },
+    })
+}
+
+fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String) -> Result<Support, CaseError> {
+    Ok(match s {
+        SupportSpec::Fixed { stiffness_n_per_m, damping_ns_per_m } => Support::Fixed(LinearMount {
+            stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
+            damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
+        }),
+        SupportSpec::Spring { stiffness_n_per_m, damping_ns_per_m } => Support::Spring(LinearMount {
+            stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
+            damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
+        }),
+    })
+}
+
+/// Ball bearing from its geometry (section 2.1): masses, spin inertia and the
+/// Hertz constants of both ball contacts.
+fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64) -> Result<BallBearing, CaseError> {
+    let f = |name: &str| format!("bearing[{i}] '{}'.{name}", b.name);
+    let n_nodes = rotor.n_nodes();
+    let at = node(&f("node"), b.node, n_nodes)?;
+    let pi = std::f64::consts::PI;
+    let material = Material {
+        youngs_modulus: positive(&f("e_pa"), b.e_pa)?,
+        poisson_ratio: in_range(&f("nu"), b.nu, 0.0, 0.4999)?,
+        density: positive(&f("density_kg_m3"), b.density_kg_m3)?,
+    };
+    let clearance = positive(&f("clearance_mm"), b.clearance_mm)? * MM;
+    let bore = positive(&f("bore_mm"), b.bore_mm)? * MM;
+    let shaft_radius = rotor.surface_radius(at);
+    if (bore / 2.0 - (shaft_radius + clearance)).abs() > 1e-6 {
+        return Err(CaseError::invalid(
+            f("bore_mm"),
+            format!(
+                "must equal the shaft diameter at node {at} ({:.3} mm) plus twice clearance_mm ({:.3} mm) = {:.3} mm, got {}",
+                2.0 * shaft_radius / MM,
+                clearance / MM,
+                2.0 * (shaft_radius + clearance) / MM,
+                b.bore_mm
+            ),
+        ));
+    }
+    let d = positive(&f("ball_diameter_mm"), b.ball_diameter_mm)? * MM;
+    let dm = positive(&f("pitch_diameter_mm"), b.pitch_diameter_mm)? * MM;
+    let width = positive(&f("width_mm"), b.width_mm)? * MM;
+    if b.n_balls < 3 {
+        return Err(CaseError::invalid(f("n_balls"), format!("must be ≥ 3, got {}", b.n_balls)));
+    }
+    let inner_raceway = dm - d;
+    if inner_raceway <= bore {
+        return Err(CaseError::invalid(f("pitch_diameter_mm"), format!("pitch minus ball diameter ({:.2} mm) must exceed the bore", inner_raceway / MM)));
+    }
+    let outer_raceway = dm + d;
+    let outer_diameter = match b.outer_ring_thickness_mm {
+        Some(t) => outer_raceway + 2.0 * positive(&f("outer_ring_thickness_mm"), t)? * MM,
+        None => {
+            let od = positive(&f("outer_diameter_mm"), b.outer_diameter_mm)? * MM;
+            if od <= outer_raceway {
+                return Err(CaseError::invalid(
+                    f("outer_diameter_mm"),
+                    format!(
+                        "{} mm is not larger than the outer raceway (pitch + ball = {:.2} mm); give outer_ring_thickness_mm",
+                        b.outer_diameter_mm,
+                        outer_raceway / MM
+                    ),
+                ));
+            }
+            od
+        }
+    };
+    let f_i = in_range(&f("f_inner"), b.f_inner, 0.5001, 0.6)?;
+    let f_o = in_range(&f("f_outer"), b.f_outer, 0.5001, 0.6)?;
+    let ring = |outer: f64, inner: f64| material.density * pi / 4.0 * (outer * outer - inner * inner) * width;
+    let inner_race_mass = ring(inner_raceway, bore);
+    let inner_race_spin_inertia = inner_race_mass * ((inner_raceway / 2.0).powi(2) + (bore / 2.0).powi(2)) / 2.0;
+    let shaft = rotor.elements[at.min(n_nodes - 2)].material;
+    Ok(BallBearing {
+        name: b.name.clone(),
+        node: at,
+        shaft: ShaftRaceContact {
+            clearance,
+            shaft_radius,
+            contact: LineContact {
+                stiffness: LineContact::palmgren_stiffness(width, &shaft, &material),
+                damping: non_negative(&f("contact_damping_s_per_m"), b.contact_damping_s_per_m)?,
+            },
+            friction: build_friction(&b.friction, &f)?,
+        },
+        n_balls: b.n_balls,
+        ball_diameter: d,
+        pitch_diameter: dm,
+        diametral_clearance: non_negative(&f("diametral_clearance_um"), b.diametral_clearance_um)? * 1e-6,
+        inner_contact: PointContact::new(d / 2.0, d / 2.0, inner_raceway / 2.0, -f_i * d, &material, &material),
+        outer_contact: PointContact::new(d / 2.0, d / 2.0, -outer_raceway / 2.0, -f_o * d, &material, &material),
+        ball_contact_damping: non_negative(&f("ball_contact_damping_s_per_m"), b.ball_contact_damping_s_per_m)?,
+        ball_mass: material.density * pi * d.powi(3) / 6.0,
+        inner_race_mass,
+        inner_race_spin_inertia,
+        outer_race_mass: ring(outer_diameter, outer_raceway),
+        drag: build_drag(b.drag.as_ref(), &f)?,
+        support: build_support(&b.support, &f)?,
+        gravity,
     })
 }
 

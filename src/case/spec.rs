@@ -125,14 +125,70 @@ pub struct AmbSpec {
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum BearingSpec {
     Ring(RingSpec),
+    Ball(BallSpec),
 }
 
 impl BearingSpec {
     pub fn name(&self) -> &str {
         match self {
             BearingSpec::Ring(r) => &r.name,
+            BearingSpec::Ball(b) => &b.name,
         }
     }
+}
+
+/// Ball-by-ball bearing (section 2.1). Masses, inertia and Hertz constants are
+/// computed from the geometry and material, not typed in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BallSpec {
+    pub name: String,
+    pub node: usize,
+    /// Radial clearance between shaft and inner-race bore, mm.
+    pub clearance_mm: f64,
+    /// Inner-race bore, mm (must equal the shaft diameter plus twice the clearance).
+    pub bore_mm: f64,
+    pub outer_diameter_mm: f64,
+    pub width_mm: f64,
+    pub pitch_diameter_mm: f64,
+    pub ball_diameter_mm: f64,
+    pub n_balls: usize,
+    /// Groove curvature factors f = r_groove/D; defaults 0.52 (inner), 0.53 (outer).
+    #[serde(default = "default_f_inner")]
+    pub f_inner: f64,
+    #[serde(default = "default_f_outer")]
+    pub f_outer: f64,
+    /// Diametral internal clearance, µm; default 0.
+    #[serde(default)]
+    pub diametral_clearance_um: f64,
+    /// Outer-ring wall thickness, mm, when the outer diameter cannot be used
+    /// (Table 2's outer diameter is smaller than its outer raceway).
+    pub outer_ring_thickness_mm: Option<f64>,
+    #[serde(default = "steel_e")]
+    pub e_pa: f64,
+    #[serde(default = "steel_nu")]
+    pub nu: f64,
+    #[serde(default = "steel_density")]
+    pub density_kg_m3: f64,
+    /// Shaft–inner race contact damping β, s/m.
+    #[serde(default = "default_contact_damping")]
+    pub contact_damping_s_per_m: f64,
+    /// Ball–race contact damping β of eqs. (13)–(14), s/m.
+    #[serde(default = "default_contact_damping")]
+    pub ball_contact_damping_s_per_m: f64,
+    pub friction: FrictionSpec,
+    pub drag: Option<DragSpec>,
+    pub support: SupportSpec,
+}
+
+fn default_f_inner() -> f64 {
+    0.52
+}
+fn default_f_outer() -> f64 {
+    0.53
+}
+fn steel_density() -> f64 {
+    7850.0
 }
 
 /// Lumped rigid-race bearing.

@@ -76,11 +76,8 @@ struct Loaded {
 }
 
 fn load(db: &PathBuf, name: &str) -> anyhow::Result<Loaded> {
-    if !db.exists() {
-        return Err(UsageError(format!("database '{}' does not exist (run `catcher study run` first, or pass --db)", db.display())).into());
-    }
     let (row, runs) = blocking(async {
-        let store = Store::open(db).await?;
+        let store = Store::open_existing(db).await?;
         let row = store.study(name).await?;
         let runs = store.runs(row.id).await?;
         Ok::<_, catcher::study::StudyError>((row, runs))
@@ -195,7 +192,7 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
                 println!("no studies ({} does not exist)", db.db.display());
                 return Ok(());
             }
-            let rows = blocking(async { Store::open(&db.db).await?.studies().await })?;
+            let rows = blocking(async { Store::open_existing(&db.db).await?.studies().await })?;
             if rows.is_empty() {
                 println!("no studies in {}", db.db.display());
             }
@@ -237,7 +234,7 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
             Ok(())
         }
         StudyCommand::Delete { name, db } => {
-            let deleted = blocking(async { Store::open(&db.db).await?.delete(&name).await })?;
+            let deleted = blocking(async { Store::open_existing(&db.db).await?.delete(&name).await })?;
             if !deleted {
                 return Err(catcher::study::StudyError::UnknownStudy(name).into());
             }

@@ -85,23 +85,61 @@ fn db_err(path: &Path) -> impl Fn(sqlx::Error) -> StudyError + '_ {
 }
 
 impl Store {
-    /// Opens (creating if needed) the database and applies the migrations.
-    pub async fn open(path: &Path) -> Result<Self, StudyError> {
+    async fn connect(path: &Path, create: bool) -> Result<SqlitePool, StudyError> {
         let err = db_err(path);
         let url = format!("sqlite://{}", path.display());
         let options = SqliteConnectOptions::from_str(&url)
             .map_err(&err)?
-            .create_if_missing(true)
+            .create_if_missing(create)
             .journal_mode(SqliteJournalMode::Wal)
             .synchronous(SqliteSynchronous::Normal)
             .busy_timeout(Duration::from_secs(30))
             .foreign_keys(true);
-        let pool = SqlitePoolOptions::new().max_connections(1).connect_with(options).await.map_err(&err)?;
-        sqlx::migrate!("./migrations")
-            .run(&pool)
-            .await
-            .map_err(|e| StudyError::Database { path: path.display().to_string(), message: e.to_string() })?;
+        SqlitePoolOptions::new().max_connections(1).connect_with(options).await.map_err(&err)
+    }
+
+    /// Opens (creating if needed) the database and applies the migrations: the
+    /// writer's way in. A migration that races another process creating the
+    /// same file is retried once that process is done.
+    pub async fn open(path: &Path) -> Result<Self, StudyError> {
+        let pool = Self::connect(path, true).await?;
+        let mut attempt = 0;
+        loop {
+            match sqlx::migrate!("./migrations").run(&pool).await {
+                Ok(()) => break,
+                Err(e) if attempt < 10 => {
+                    attempt += 1;
+                    let _ = e;
+                    tokio::time::sleep(Duration::from_millis(100)).await;
+                }
+                Err(e) => return Err(StudyError::Database { path: path.display().to_string(), message: e.to_string() }),
+            }
+        }
         Ok(Self { pool, path: path.to_path_buf() })
+    }
+
+    /// Opens an existing database without changing it: the readers' way in
+    /// (`study list/show`, `pareto`, `map`, a poller). A file whose schema is
+    /// not created yet reads as holding no studies.
+    pub async fn open_existing(path: &Path) -> Result<Self, StudyError> {
+        if !path.exists() {
+            return Err(StudyError::Query(format!(
+                "database '{}' does not exist (run `catcher study run` first, or pass --db)",
+                path.display()
+            )));
+        }
+        let pool = Self::connect(path, false).await?;
+        Ok(Self { pool, path: path.to_path_buf() })
+    }
+
+    /// Whether the schema exists yet.
+    async fn has_schema(&self) -> Result<bool, StudyError> {
+        let n: i64 = sqlx::query("SELECT COUNT(*) AS n FROM sqlite_master WHERE type = 'table' AND name = 'runs'")
+            .fetch_one(&self.pool)
+            .await
+            .map_err(self.err())?
+            .get("n");
+        Ok(n > 0)
     }
 
     fn err(&self) -> impl Fn(sqlx::Error) -> StudyError + '_ {
@@ -294,6 +332,9 @@ impl Store {
 
     /// Every study with its run counts by status.
     pub async fn studies(&self) -> Result<Vec<StudyRow>, StudyError> {
+        if !self.has_schema().await? {
+            return Ok(Vec::new());
+        }
         let err = self.err();
         let rows = sqlx::query(
             "SELECT s.id, s.name, s.spec_toml, s.created_at, s.finished_at, s.code_version, \

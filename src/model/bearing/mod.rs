@@ -1,9 +1,11 @@
 //! Auxiliary (catcher) bearings. Each type is one file and one arm of
 //! [`AuxBearing`]; all meet the [`Component`] contract.
 
+mod ball;
 mod drag_torque;
 mod ring;
 
+pub use ball::{BallBearing, BallLoad};
 pub use drag_torque::DragTorque;
 pub use ring::RingBearing;
 
@@ -14,12 +16,15 @@ use crate::model::component::{Component, ContactReport, PortLoad, RotorPort};
 pub enum AuxBearing {
     /// Lumped rigid race on a support ("ring" type).
     Ring(RingBearing),
+    /// Ball-by-ball bearing ("ball" type).
+    Ball(BallBearing),
 }
 
 macro_rules! dispatch {
     ($self:ident, $b:ident => $e:expr) => {
         match $self {
             AuxBearing::Ring($b) => $e,
+            AuxBearing::Ball($b) => $e,
         }
     };
 }

@@ -1,0 +1,207 @@
+//! Ball-by-ball auxiliary bearing (section 2.1, eqs. 3–17): inner race, outer
+//! race and each ball are bodies; balls touch the races through Hertzian point
+//! contacts (eqs. 13–14) in their own local radial direction (eqs. 3–4, 11–12,
+//! contact angle α₀ = 0: a deep-groove bearing under radial load); the shaft
+//! touches the inner race bore as in section 2.2.
+//!
+//! States: inner race `[u_y, u_z, v_y, v_z, ω_i, θ_i]`, outer race
+//! `[w_y, w_z, ẇ_y, ẇ_z]`, cage angle θ_c, then `[r_j, ṙ_j]` for each ball
+//! (radial displacement from the pitch circle), then the support's own.
+//! Ball j sits at φ_j = θ_c + 2πj/Z; the cage turns kinematically at
+//! `ω_c = ω_i (1 − D cos α₀/d_m)/2` (outer race not turning).
+
+use crate::model::component::{Component, ContactReport, PortLoad, RotorPort};
+use crate::model::contact::{PointContact, RaceMotion, ShaftRaceContact};
+use crate::model::support::{Support, SupportLaw};
+
+use super::drag_torque::DragTorque;
+
+const RACE_STATES: usize = 11;
+
+/// A ball bearing used as auxiliary bearing.
+#[derive(Debug, Clone)]
+pub struct BallBearing {
+    pub name: String,
+    pub node: usize,
+    /// Shaft against the inner race bore.
+    pub shaft: ShaftRaceContact,
+    pub n_balls: usize,
+    /// Ball diameter D, m.
+    pub ball_diameter: f64,
+    /// Pitch diameter d_m, m.
+    pub pitch_diameter: f64,
+    /// Diametral internal clearance P_d, m.
+    pub diametral_clearance: f64,
+    /// Ball–inner race and ball–outer race Hertz contacts (k_i, k_e of eqs. 13–14).
+    pub inner_contact: PointContact,
+    pub outer_contact: PointContact,
+    /// Hunt–Crossley damping factor β of the ball contacts, s/m.
+    pub ball_contact_damping: f64,
+    pub ball_mass: f64,
+    pub inner_race_mass: f64,
+    pub inner_race_spin_inertia: f64,
+    pub outer_race_mass: f64,
+    pub drag: DragTorque,
+    pub support: Support,
+    pub gravity: f64,
+}
+
+/// Forces of one ball on the races at one instant.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BallLoad {
+    /// Ball angle φ_j, rad.
+    pub angle: f64,
+    /// Inner and outer contact loads Q_i, Q_e, N.
+    pub inner: f64,
+    pub outer: f64,
+}
+
+impl BallBearing {
+    /// Cage speed for inner-race speed ω_i (outer race fixed, α₀ = 0), rad/s.
+    pub fn cage_speed(&self, inner_speed: f64) -> f64 {
+        0.5 * inner_speed * (1.0 - self.ball_diameter / self.pitch_diameter)
+    }
+
+    fn hertz(stiffness: f64, damping: f64, delta: f64, rate: f64) -> f64 {
+        if delta <= 0.0 {
+            return 0.0;
+        }
+        (stiffness * delta * delta.sqrt() * (1.0 + 1.5 * damping * rate)).max(0.0)
+    }
+
+    /// Ball loads and their rates of change, eqs. (11)–(14), for states `x`.
+    /// Calls `each(j, unit vector e_j, load)` for every ball.
+    #[inline]
+    fn balls(&self, x: &[f64], mut each: impl FnMut(usize, [f64; 2], BallLoad, f64)) {
+        let (ui, vi, wo, omega_c) = ([x[0], x[1]], [x[2], x[3]], [x[6], x[7]], self.cage_speed(x[4]));
+        let theta_c = x[10];
+        let pitch = 2.0 * std::f64::consts::PI / self.n_balls as f64;
+        let (qd, beta) = (0.25 * self.diametral_clearance, self.ball_contact_damping);
+        for j in 0..self.n_balls {
+            let angle = theta_c + pitch * j as f64;
+            let (s, c) = angle.sin_cos();
+            let e = [c, s];
+            let t = [-s, c];
+            let (r, r_dot) = (x[RACE_STATES + 2 * j], x[RACE_STATES + 2 * j + 1]);
+            let u_r = ui[0] * e[0] + ui[1] * e[1];
+            // d(u·e)/dt = u̇·e + ω_c u·t.
+            let u_rate = vi[0] * e[0] + vi[1] * e[1] + omega_c * (ui[0] * t[0] + ui[1] * t[1]);
+            let w_r = wo[0] * e[0] + wo[1] * e[1];
+            let w_rate = x[8] * e[0] + x[9] * e[1] + omega_c * (wo[0] * t[0] + wo[1] * t[1]);
+            let inner = Self::hertz(self.inner_contact.stiffness, beta, u_r - r - qd, u_rate - r_dot);
+            let outer = Self::hertz(self.outer_contact.stiffness, beta, r - w_r - qd, r_dot - w_rate);
+            each(j, e, BallLoad { angle, inner, outer }, omega_c);
+        }
+    }
+
+    /// Load of every ball at states `x` (for results and life bookkeeping).
+    pub fn ball_loads(&self, x: &[f64]) -> Vec<BallLoad> {
+        let mut out = Vec::with_capacity(self.n_balls);
+        self.balls(x, |_, _, l, _| out.push(l));
+        out
+    }
+
+    fn race(x: &[f64]) -> RaceMotion {
+        RaceMotion { position: [x[0], x[1]], velocity: [x[2], x[3]], spin: x[4] }
+    }
+}
+
+impl Component for BallBearing {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn node(&self) -> usize {
+        self.node
+    }
+    fn clearance(&self) -> f64 {
+        self.shaft.clearance
+    }
+    fn n_states(&self) -> usize {
+        RACE_STATES + 2 * self.n_balls + self.support.n_states()
+    }
+    fn initial_state(&self, x: &mut [f64]) {
+        let n = RACE_STATES + 2 * self.n_balls;
+        x[..n].fill(0.0);
+        self.support.initial_state(&mut x[n..]);
+    }
+    fn state_scales(&self, scale: &mut [f64]) {
+        let c = self.shaft.clearance;
+        let d = 1e-5;
+        scale[..RACE_STATES].copy_from_slice(&[c, c, c * 1e3, c * 1e3, 1e3, 1e9, d, d, d * 1e3, d * 1e3, 1e9]);
+        for j in 0..self.n_balls {
+            scale[RACE_STATES + 2 * j] = d;
+            scale[RACE_STATES + 2 * j + 1] = d * 1e3;
+        }
+        let n = RACE_STATES + 2 * self.n_balls;
+        self.support.state_scales(&mut scale[n..]);
+    }
+
+    #[inline]
+    fn rhs(&self, port: &RotorPort, x: &[f64], dx: &mut [f64]) -> PortLoad {
+        let s = self.shaft.evaluate(port, &Self::race(x));
+        let on_shaft = s.force_on_shaft();
+        let n = RACE_STATES + 2 * self.n_balls;
+        // Balls, eq. (17): m_b r̈ = Q_i − Q_e + m_b (d_m/2 + r) ω_c² (centrifugal).
+        let (mut f_inner, mut f_outer) = ([0.0, 0.0], [0.0, 0.0]);
+        let half_pitch = 0.5 * self.pitch_diameter;
+        self.balls(x, |j, e, l, omega_c| {
+            let r = x[RACE_STATES + 2 * j];
+            dx[RACE_STATES + 2 * j] = x[RACE_STATES + 2 * j + 1];
+            dx[RACE_STATES + 2 * j + 1] = (l.inner - l.outer) / self.ball_mass + (half_pitch + r) * omega_c * omega_c;
+            f_inner[0] -= l.inner * e[0];
+            f_inner[1] -= l.inner * e[1];
+            f_outer[0] += l.outer * e[0];
+            f_outer[1] += l.outer * e[1];
+        });
+        // Inner race, eq. (15): shaft contact reaction plus the balls.
+        dx[0] = x[2];
+        dx[1] = x[3];
+        dx[2] = (f_inner[0] - on_shaft[0]) / self.inner_race_mass;
+        dx[3] = (f_inner[1] - on_shaft[1]) / self.inner_race_mass - self.gravity;
+        let torque = self.shaft.race_radius() * s.friction_force + self.drag.torque(x[4], s.normal_force);
+        dx[4] = torque / self.inner_race_spin_inertia;
+        dx[5] = x[4];
+        // Outer race, eq. (16): balls plus the support.
+        let housing = self.support.evaluate([x[6], x[7]], [x[8], x[9]], &x[n..], &mut dx[n..]);
+        dx[6] = x[8];
+        dx[7] = x[9];
+        dx[8] = (f_outer[0] + housing[0]) / self.outer_race_mass;
+        dx[9] = (f_outer[1] + housing[1]) / self.outer_race_mass - self.gravity;
+        dx[10] = self.cage_speed(x[4]);
+        PortLoad { force: on_shaft, spin_torque: -self.shaft.shaft_radius * s.friction_force }
+    }
+
+    fn gap(&self, port: &RotorPort, x: &[f64]) -> f64 {
+        self.shaft.gap(port, [x[0], x[1]])
+    }
+
+    fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport {
+        let s = self.shaft.evaluate(port, &Self::race(x));
+        ContactReport {
+            normal_force: s.normal_force,
+            penetration: s.penetration,
+            relative_position: s.relative,
+            race_position: [x[0], x[1]],
+            race_speed: x[4],
+            shaft_surface_speed: port.spin_speed * self.shaft.shaft_radius,
+            race_surface_speed: x[4] * self.shaft.race_radius(),
+            slip_velocity: s.slip,
+            friction_power: (s.friction_force * s.slip).abs(),
+        }
+    }
+
+    fn energy(&self, port: &RotorPort, x: &[f64]) -> f64 {
+        let s = self.shaft.evaluate(port, &Self::race(x));
+        let n = RACE_STATES + 2 * self.n_balls;
+        let mut e = 0.5 * self.inner_race_mass * (x[2] * x[2] + x[3] * x[3])
+            + 0.5 * self.inner_race_spin_inertia * x[4] * x[4]
+            + 0.5 * self.outer_race_mass * (x[8] * x[8] + x[9] * x[9])
+            + self.gravity * (self.inner_race_mass * x[1] + self.outer_race_mass * x[7])
+            + self.shaft.contact.potential_energy(s.penetration)
+            + self.support.potential_energy([x[6], x[7]], &x[n..]);
+        for j in 0..self.n_balls {
+            e += 0.5 * self.ball_mass * x[RACE_STATES + 2 * j + 1].powi(2);
+        }
+        e
+    }
+}

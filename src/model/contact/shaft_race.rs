@@ -1,0 +1,87 @@
+//! Shaft against the bore of a race: the rotor–AB contact of section 2.2 —
+//! Hertzian line contact (eq. 22) with Stribeck friction (eqs. 24–27). Shared
+//! by every auxiliary-bearing type whose race the shaft touches.
+
+use crate::model::component::RotorPort;
+
+use super::line_contact::LineContact;
+use super::stribeck::StribeckFriction;
+
+/// Geometry and laws of the shaft–race contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShaftRaceContact {
+    /// Radial clearance c between shaft and race bore, m.
+    pub clearance: f64,
+    /// Shaft surface radius R_r at the bearing, m.
+    pub shaft_radius: f64,
+    pub contact: LineContact,
+    pub friction: StribeckFriction,
+}
+
+/// The race as the shaft sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaceMotion {
+    pub position: [f64; 2],
+    pub velocity: [f64; 2],
+    /// Race spin speed, rad/s.
+    pub spin: f64,
+}
+
+/// Contact kinematics and forces at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ShaftRaceState {
+    pub normal_force: f64,
+    /// Friction force magnitude along the tangent (signed), N.
+    pub friction_force: f64,
+    pub penetration: f64,
+    /// Unit normal from race centre to shaft centre (zero when apart).
+    pub normal: [f64; 2],
+    /// Shaft centre relative to the race centre, m.
+    pub relative: [f64; 2],
+    /// Slip of the shaft surface over the race bore, m/s (eq. 27).
+    pub slip: f64,
+}
+
+impl ShaftRaceState {
+    /// Force of the race on the shaft: normal push inwards, friction against slip (eqs. 18–20).
+    pub fn force_on_shaft(&self) -> [f64; 2] {
+        let (n, t) = (self.normal, [-self.normal[1], self.normal[0]]);
+        [
+            -self.normal_force * n[0] - self.friction_force * t[0],
+            -self.normal_force * n[1] - self.friction_force * t[1],
+        ]
+    }
+}
+
+impl ShaftRaceContact {
+    /// Race bore radius R_b = R_r + c, m.
+    pub fn race_radius(&self) -> f64 {
+        self.shaft_radius + self.clearance
+    }
+
+    /// Eqs. (18)–(27) for the shaft at `port` and the race motion.
+    #[inline]
+    pub fn evaluate(&self, port: &RotorPort, race: &RaceMotion) -> ShaftRaceState {
+        let relative = [port.position[0] - race.position[0], port.position[1] - race.position[1]];
+        let e = (relative[0] * relative[0] + relative[1] * relative[1]).sqrt();
+        let penetration = e - self.clearance;
+        if penetration <= 0.0 || e == 0.0 {
+            return ShaftRaceState { penetration, relative, ..Default::default() };
+        }
+        let normal = [relative[0] / e, relative[1] / e];
+        let tangent = [-normal[1], normal[0]];
+        let dv = [port.velocity[0] - race.velocity[0], port.velocity[1] - race.velocity[1]];
+        let rate = dv[0] * normal[0] + dv[1] * normal[1];
+        let slip = dv[0] * tangent[0] + dv[1] * tangent[1] + port.spin_speed * self.shaft_radius
+            - race.spin * self.race_radius();
+        let normal_force = self.contact.normal_force(penetration, rate);
+        let friction_force = self.friction.coefficient(slip) * normal_force;
+        ShaftRaceState { normal_force, friction_force, penetration, normal, relative, slip }
+    }
+
+    /// Signed gap, m: positive while apart.
+    pub fn gap(&self, port: &RotorPort, race_position: [f64; 2]) -> f64 {
+        let r = [port.position[0] - race_position[0], port.position[1] - race_position[1]];
+        self.clearance - (r[0] * r[0] + r[1] * r[1]).sqrt()
+    }
+}
