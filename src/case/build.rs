@@ -2,7 +2,7 @@
 //! names the field, the value and what is allowed.
 
 use crate::model::amb::MagneticBearing;
-use crate::model::bearing::{AuxBearing, BallBearing, DragTorque, RingBearing};
+use crate::model::bearing::{AuxBearing, BallBearing, DragTorque, FatigueSettings, RingBearing};
 use crate::model::component::Component;
 use crate::model::contact::{LineContact, PointContact, ShaftRaceContact, StribeckFriction};
 use crate::model::material::Material;
@@ -289,6 +289,25 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64) -> Result<Bal
         drag: build_drag(b.drag.as_ref(), &f)?,
         support: build_support(&b.support, &f)?,
         gravity,
+        fatigue: {
+            let fs = &b.fatigue;
+            if fs.n_segments < 1 {
+                return Err(CaseError::invalid(f("fatigue.n_segments"), "must be ≥ 1, got 0"));
+            }
+            let curve = crate::life::ShearSnCurve {
+                coefficient_pa: fs.sn_coefficient_pa,
+                exponent: fs.sn_exponent,
+                endurance_limit_pa: fs.sn_endurance_limit_pa,
+            };
+            curve.validate().map_err(|m| CaseError::invalid(f("fatigue"), m))?;
+            FatigueSettings {
+                n_segments: fs.n_segments,
+                sn_coefficient_pa: fs.sn_coefficient_pa,
+                sn_exponent: fs.sn_exponent,
+                sn_endurance_limit_pa: fs.sn_endurance_limit_pa,
+                surface_friction: non_negative(&f("fatigue.surface_friction"), fs.surface_friction)?,
+            }
+        },
     })
 }
 

@@ -179,6 +179,54 @@ pub struct BallSpec {
     pub friction: FrictionSpec,
     pub drag: Option<DragSpec>,
     pub support: SupportSpec,
+    #[serde(default)]
+    pub fatigue: FatigueSpec,
+}
+
+/// Inner-race fatigue life inputs (section 2.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FatigueSpec {
+    /// Circumferential segments of the inner race (eq. 41); default 100 (Table 2).
+    #[serde(default = "default_segments")]
+    pub n_segments: usize,
+    /// Shear S–N curve τ_a = τ_f' (2N)^b: τ_f', Pa; default 1.73e9 (docs/assumptions.md).
+    #[serde(default = "default_sn_coefficient")]
+    pub sn_coefficient_pa: f64,
+    /// Basquin exponent b; default −0.09.
+    #[serde(default = "default_sn_exponent")]
+    pub sn_exponent: f64,
+    /// Shear endurance limit, Pa; default 0 (none).
+    #[serde(default)]
+    pub sn_endurance_limit_pa: f64,
+    /// Ball–race friction coefficient for the surface shear (eq. 40); default 0.2.
+    #[serde(default = "default_surface_friction")]
+    pub surface_friction: f64,
+}
+
+impl Default for FatigueSpec {
+    fn default() -> Self {
+        Self {
+            n_segments: default_segments(),
+            sn_coefficient_pa: default_sn_coefficient(),
+            sn_exponent: default_sn_exponent(),
+            sn_endurance_limit_pa: 0.0,
+            surface_friction: default_surface_friction(),
+        }
+    }
+}
+
+fn default_segments() -> usize {
+    100
+}
+fn default_sn_coefficient() -> f64 {
+    crate::life::ShearSnCurve::bearing_steel().coefficient_pa
+}
+fn default_sn_exponent() -> f64 {
+    crate::life::ShearSnCurve::bearing_steel().exponent
+}
+fn default_surface_friction() -> f64 {
+    0.2
 }
 
 fn default_f_inner() -> f64 {

@@ -1,6 +1,7 @@
 //! Subcommands. Each parses its arguments into a request and calls the library.
 
 mod bench;
+mod calibrate;
 mod modes;
 mod rainflow;
 mod simulate;
@@ -36,6 +37,8 @@ pub enum Command {
     Map(study::MapArgs),
     /// Rainflow cycles and Miner damage of a stress history.
     Rainflow(rainflow::Args),
+    /// Fit the S–N curve coefficient so a case gives a target fatigue life.
+    CalibrateLife(calibrate::Args),
 }
 
 /// Bad command-line input (exit status 2).
@@ -70,6 +73,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Pareto(a) => study::pareto(a),
         Command::Map(a) => study::map(a),
         Command::Rainflow(a) => rainflow::run(a),
+        Command::CalibrateLife(a) => calibrate::run(a),
     }
 }
 

@@ -3,6 +3,7 @@
 
 use std::time::Instant;
 
+use crate::life::{DamageReport, DamageTracker, damage_tracker};
 use crate::model::component::{Component, ContactReport};
 
 use super::dopri5::Dopri5;
@@ -53,6 +54,8 @@ pub struct HistoryRecord {
 pub struct DropResult {
     pub summary: DropSummary,
     pub history: Vec<HistoryRecord>,
+    /// Fatigue results per bearing (`None` for types without a fatigue model).
+    pub damage: Vec<Option<DamageReport>>,
 }
 
 /// Simulates a drop. `progress` is called now and then with the simulated time.
@@ -114,6 +117,7 @@ pub const WHIRL_WINDOW: f64 = 2e-3;
 struct Recorder<'a> {
     system: &'a DropSystem,
     bearings: Vec<BearingTrack>,
+    damage: Vec<Option<Box<dyn DamageTracker>>>,
     amb_max_disp: Vec<f64>,
     amb_catcher_clearance: Vec<f64>,
     history: Vec<HistoryRecord>,
@@ -166,6 +170,7 @@ impl<'a> Recorder<'a> {
         Self {
             system,
             bearings,
+            damage: model.bearings.iter().map(damage_tracker).collect(),
             amb_max_disp: vec![0.0; model.ambs.len()],
             amb_catcher_clearance,
             history: Vec::new(),
@@ -181,6 +186,11 @@ impl<'a> Recorder<'a> {
 
     /// Tracks the drop's extreme values at an accepted step end.
     fn track(&mut self, t0: f64, t: f64, y: &[f64]) {
+        for (i, tracker) in self.damage.iter_mut().enumerate() {
+            if let Some(d) = tracker {
+                d.update(t, self.system.bearing_states(y, i));
+            }
+        }
         for (i, track) in self.bearings.iter_mut().enumerate() {
             let c = self.system.model.bearings[i].clearance();
             let report = self.system.bearing_report(y, i);
@@ -279,6 +289,7 @@ impl<'a> Recorder<'a> {
         let status = if error.is_some() { DropStatus::Diverged } else { DropStatus::Completed };
         let sys = self.system;
         let y = &self.last_y;
+        let damage: Vec<Option<DamageReport>> = self.damage.drain(..).map(|d| d.map(|d| d.finish())).collect();
         let mut bearings = Vec::new();
         for (i, track) in self.bearings.iter_mut().enumerate() {
             track.whirl.finish();
@@ -298,6 +309,9 @@ impl<'a> Recorder<'a> {
                 race_spin_up_time_s: track.spin_up,
                 final_race_speed_rpm: report.race_speed * RAD_S_TO_RPM,
                 friction_energy_j: track.friction_energy,
+                fatigue_life_drops: damage[i].as_ref().map(|d| d.fatigue_life_drops),
+                worst_segment: damage[i].as_ref().map(|d| d.worst_segment),
+                max_subsurface_shear_pa: damage[i].as_ref().map(|d| d.max_subsurface_shear_pa),
             });
         }
         let ambs: Vec<AmbSummary> = sys
@@ -332,6 +346,9 @@ impl<'a> Recorder<'a> {
                 .iter()
                 .map(|b| b.race_spin_up_time_s)
                 .try_fold(0.0_f64, |acc, t| t.map(|t| acc.max(t))),
+            fatigue_life_drops: bearings.iter().filter_map(|b| b.fatigue_life_drops).reduce(f64::min),
+            max_subsurface_shear_pa: bearings.iter().filter_map(|b| b.max_subsurface_shear_pa).reduce(f64::max),
+            max_temperature_rise_k: None,
             simulated_time_s: stats.t_end,
             integrator: integrator.to_string(),
             steps: stats.steps,
@@ -344,7 +361,7 @@ impl<'a> Recorder<'a> {
             bearings,
             ambs,
         };
-        DropResult { summary, history: self.history }
+        DropResult { summary, history: self.history, damage }
     }
 }
 

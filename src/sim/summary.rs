@@ -39,6 +39,12 @@ pub struct BearingSummary {
     pub final_race_speed_rpm: f64,
     /// Friction energy dissipated at the shaft–race contact, J.
     pub friction_energy_j: f64,
+    /// Inner-race fatigue life, drops to failure (bearing types with a fatigue model).
+    pub fatigue_life_drops: Option<f64>,
+    /// Inner-race segment with the lowest life.
+    pub worst_segment: Option<usize>,
+    /// Largest orthogonal sub-surface shear stress τ0, Pa (eq. 37).
+    pub max_subsurface_shear_pa: Option<f64>,
 }
 
 /// Per magnetic bearing.
@@ -67,6 +73,11 @@ pub struct DropSummary {
     pub backward_whirl_duration_s: f64,
     pub min_whirl_frequency_hz: f64,
     pub race_spin_up_time_s: Option<f64>,
+    /// Lowest fatigue life over the bearings, drops to failure.
+    pub fatigue_life_drops: Option<f64>,
+    pub max_subsurface_shear_pa: Option<f64>,
+    /// Not modelled yet (the thermal network comes with issue 3's next part).
+    pub max_temperature_rise_k: Option<f64>,
     pub simulated_time_s: f64,
     pub integrator: String,
     pub steps: u64,

@@ -60,7 +60,8 @@ impl Metric {
     /// The metric's value in a drop summary (`None` where the model does not compute it).
     pub fn of(self, s: &DropSummary) -> Option<f64> {
         match self {
-            Metric::LifeDrops | Metric::MaxTemperatureRiseK => None,
+            Metric::LifeDrops => s.fatigue_life_drops,
+            Metric::MaxTemperatureRiseK => s.max_temperature_rise_k,
             Metric::PeakContactForceN => Some(s.peak_contact_force_n),
             Metric::MaxDeflectionRatio => Some(s.max_deflection_ratio),
             Metric::MaxPenetrationM => Some(s.max_penetration_m),

@@ -44,6 +44,21 @@ pub struct BallBearing {
     pub drag: DragTorque,
     pub support: Support,
     pub gravity: f64,
+    /// Fatigue bookkeeping of the inner race (section 2.4).
+    pub fatigue: FatigueSettings,
+}
+
+/// Inputs of the inner-race fatigue life, eqs. (37)–(43).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FatigueSettings {
+    /// Circumferential segments of the inner race, eq. (41).
+    pub n_segments: usize,
+    /// Shear S–N curve `τ_a = τ_f' (2N)^b`: τ_f' (Pa), b, endurance limit (Pa).
+    pub sn_coefficient_pa: f64,
+    pub sn_exponent: f64,
+    pub sn_endurance_limit_pa: f64,
+    /// Ball–race friction coefficient of the surface shear, eq. (40).
+    pub surface_friction: f64,
 }
 
 /// Forces of one ball on the races at one instant.

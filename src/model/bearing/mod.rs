@@ -5,7 +5,7 @@ mod ball;
 mod drag_torque;
 mod ring;
 
-pub use ball::{BallBearing, BallLoad};
+pub use ball::{BallBearing, BallLoad, FatigueSettings};
 pub use drag_torque::DragTorque;
 pub use ring::RingBearing;
 

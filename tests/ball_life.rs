@@ -1,0 +1,41 @@
+//! Fatigue life of the ball AB's inner race (section 2.4) on the section 2.5
+//! and 3.3 cases. The S–N coefficient of the shipped ball cases was fitted
+//! (`catcher calibrate-life`) so the fixed case gives 2 drops; the soft case's
+//! life is then a prediction.
+
+use std::path::Path;
+
+use catcher::case::load;
+use catcher::sim::{DropResult, DropStatus, simulate_drop};
+
+fn run(name: &str) -> DropResult {
+    let c = load(Path::new(&format!("studies/cases/{name}.toml")), &[]).unwrap();
+    let r = simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
+    assert_eq!(r.summary.status, DropStatus::Completed);
+    r
+}
+
+#[test]
+fn calibrated_fixed_case_gives_two_drops_and_the_soft_support_lives_longer() {
+    let (fixed, soft) = std::thread::scope(|s| {
+        let f = s.spawn(|| run("ball-fixed-mu035"));
+        let g = s.spawn(|| run("ball-soft-mu035"));
+        (f.join().unwrap(), g.join().unwrap())
+    });
+    let life_fixed = fixed.summary.fatigue_life_drops.unwrap();
+    let life_soft = soft.summary.fatigue_life_drops.unwrap();
+    // The calibration (4 significant digits in the case file) holds.
+    assert!((life_fixed / 2.0 - 1.0).abs() < 0.01, "{life_fixed}");
+    // Section 3.3: the soft-mounted outer race gives a longer life than the fixed one.
+    assert!(life_soft > life_fixed, "soft {life_soft} vs fixed {life_fixed}");
+
+    // The weakest segment's history is a train of ball passes, counted by rainflow.
+    let d = fixed.damage[0].as_ref().unwrap();
+    let full_cycles: f64 = d.worst_segment_cycles.iter().map(|c| c.count).sum();
+    assert!(full_cycles > 50.0, "{full_cycles}");
+    assert!(d.worst_segment_history.len() > 100);
+    // Peak pressure of order 2–3 GPa (Figs. 20–22 report stresses of 2.1–2.5 GPa).
+    let tau0 = d.max_subsurface_shear_pa;
+    assert!(tau0 > 3e8 && tau0 < 1.2e9, "{tau0}");
+    assert!(d.max_surface_shear_pa > 0.0);
+}
