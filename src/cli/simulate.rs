@@ -63,6 +63,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             b.race_spin_up_time_s.map_or("not reached".to_string(), |t| format!("{t:.4} s")),
         );
     }
+    if let Some(life) = s.fatigue_life_drops {
+        println!(
+            "  fatigue life {:.4e} drops (max sub-surface shear {:.0} MPa)",
+            life,
+            s.max_subsurface_shear_pa.unwrap_or(0.0) * 1e-6
+        );
+    }
     println!("  max deflection ratio {:.3}, final rotor speed {:.0} rpm", s.max_deflection_ratio, s.final_rotor_speed_rpm);
     println!("  results in {}", a.out.display());
     if let Some(e) = &s.error {

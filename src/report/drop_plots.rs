@@ -6,6 +6,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use crate::case::BuiltCase;
+use crate::life::DamageReport;
 use crate::model::component::Component;
 use crate::sim::HistoryRecord;
 
@@ -99,6 +100,43 @@ fn orbit_chart(path: &Path, title: &str, orbit: &[(f64, f64)], circles: &[(Strin
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], PALETTE[0]));
     chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.8)).draw()?;
     root.present()?;
+    Ok(())
+}
+
+/// Writes, per bearing with a fatigue model, `segment_stress_<bearing>.svg` (the
+/// weakest inner-race segment's shear history, Fig. 21) and
+/// `rainflow_<bearing>.svg` (its cycle histogram, Fig. 22).
+pub fn write_damage_plots(dir: &Path, case: &BuiltCase, damage: &[Option<DamageReport>]) -> PlotResult {
+    for (b, d) in case.model.bearings.iter().zip(damage) {
+        let Some(d) = d else { continue };
+        let history: Vec<(f64, f64)> = d.worst_segment_history.iter().map(|&(t, v)| (t, v * 1e-6)).collect();
+        line_chart(
+            &dir.join(format!("segment_stress_{}.svg", b.name())),
+            &format!("{}: τ0 on inner-race segment {} of '{}' (lowest life)", case.name, d.worst_segment, b.name()),
+            "time [s]",
+            "orthogonal shear τ0 [MPa]",
+            &[Series { name: format!("segment {}", d.worst_segment), points: history, dots: false }],
+        )?;
+        // Histogram: counts per 25 MPa range bin.
+        let bin = 25e6;
+        let mut bins: Vec<(f64, f64)> = Vec::new();
+        for c in &d.worst_segment_cycles {
+            let centre = ((c.range / bin).floor() + 0.5) * bin * 1e-6;
+            match bins.iter_mut().find(|(x, _)| (*x - centre).abs() < 1e-9) {
+                Some(e) => e.1 += c.count,
+                None => bins.push((centre, c.count)),
+            }
+        }
+        bins.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let bars: Vec<(f64, f64)> = bins.iter().flat_map(|&(x, n)| [(x - 10.0, 0.0), (x - 10.0, n), (x + 10.0, n), (x + 10.0, 0.0)]).collect();
+        line_chart(
+            &dir.join(format!("rainflow_{}.svg", b.name())),
+            &format!("{}: rainflow cycles of segment {} of '{}' (life {:.3e} drops)", case.name, d.worst_segment, b.name(), d.fatigue_life_drops),
+            "shear stress range [MPa]",
+            "cycles",
+            &[Series { name: "cycles per 25 MPa bin".into(), points: bars, dots: false }],
+        )?;
+    }
     Ok(())
 }
 

@@ -5,7 +5,7 @@ mod history_csv;
 mod png;
 mod study_plots;
 
-pub use drop_plots::write_drop_plots;
+pub use drop_plots::{write_damage_plots, write_drop_plots};
 pub use history_csv::write_history_csv;
 pub use png::svg_to_png;
 pub use study_plots::{write_map_plots, write_pareto_plot};
@@ -21,5 +21,6 @@ pub fn write_drop(dir: &Path, case: &BuiltCase, result: &DropResult) -> std::io:
     std::fs::write(dir.join("summary.json"), json + "\n")?;
     write_history_csv(&dir.join("history.csv"), case, &result.history)?;
     write_drop_plots(dir, case, &result.history).map_err(|e| std::io::Error::other(e.to_string()))?;
+    write_damage_plots(dir, case, &result.damage).map_err(|e| std::io::Error::other(e.to_string()))?;
     Ok(())
 }
