@@ -71,3 +71,23 @@ fn section_2_5_drop_whirls_backwards_and_spins_the_inner_race_up() {
     let spin_up = r.summary.race_spin_up_time_s.expect("the inner race spins up");
     assert!(spin_up > 0.01 && spin_up < 0.1, "{spin_up}");
 }
+
+#[test]
+fn zero_speed_stiffness_matches_the_zero_clearance_load_zone_closed_form() {
+    // Harris: for zero clearance the load zone spans 180° (ε = 0.5) and
+    // F_r = Z K_n δ_r^(3/2) J_r(0.5), J_r = 0.2288, with K_n the series
+    // constant of the two contacts; so k = dF/dδ = 1.5 F_r / δ_r.
+    let c = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &[]).unwrap();
+    let AuxBearing::Ball(b) = &c.model.bearings[0] else { panic!() };
+    let kn = (b.inner_contact.stiffness.powf(-2.0 / 3.0) + b.outer_contact.stiffness.powf(-2.0 / 3.0)).powf(-1.5);
+    for f in [500.0, 5000.0] {
+        let delta = (f / (b.n_balls as f64 * kn * 0.2288)).powf(2.0 / 3.0);
+        let closed = 1.5 * f / delta;
+        let k = catcher::analysis::radial_stiffness(b, 0.0, f);
+        assert!((k / closed - 1.0).abs() < 0.05, "F = {f}: {k:.4e} vs {closed:.4e}");
+    }
+    // Centrifugal ball loads change the stiffness with speed (Fig. 14).
+    let k0 = catcher::analysis::radial_stiffness(b, 0.0, 500.0);
+    let k20 = catcher::analysis::radial_stiffness(b, 20_000.0 * std::f64::consts::PI / 30.0, 500.0);
+    assert!((k20 / k0 - 1.0).abs() > 0.05);
+}

@@ -1,5 +1,7 @@
 //! Linear analyses of the rotor on its linear supports.
 
+mod bearing_stiffness;
 mod campbell;
 
+pub use bearing_stiffness::radial_stiffness;
 pub use campbell::{CampbellPoint, Mode, Whirl, campbell, critical_speeds};

@@ -1,5 +1,6 @@
 //! Subcommands. Each parses its arguments into a request and calls the library.
 
+mod bearing_stiffness;
 mod bench;
 mod calibrate;
 mod modes;
@@ -39,6 +40,8 @@ pub enum Command {
     Rainflow(rainflow::Args),
     /// Fit the S–N curve coefficient so a case gives a target fatigue life.
     CalibrateLife(calibrate::Args),
+    /// Linearised radial stiffness of the case's ball bearings vs speed (Fig. 14).
+    BearingStiffness(bearing_stiffness::Args),
 }
 
 /// Bad command-line input (exit status 2).
@@ -74,6 +77,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Map(a) => study::map(a),
         Command::Rainflow(a) => rainflow::run(a),
         Command::CalibrateLife(a) => calibrate::run(a),
+        Command::BearingStiffness(a) => bearing_stiffness::run(a),
     }
 }
 
