@@ -39,3 +39,21 @@ fn calibrated_fixed_case_gives_two_drops_and_the_soft_support_lives_longer() {
     assert!(tau0 > 3e8 && tau0 < 1.2e9, "{tau0}");
     assert!(d.max_surface_shear_pa > 0.0);
 }
+
+#[test]
+fn the_bearing_heats_up_and_its_balls_get_hottest_as_in_fig_19() {
+    let o: catcher::case::Override = "drop.duration_s=0.3".parse().unwrap();
+    let c = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &[o]).unwrap();
+    let r = simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
+    let rise = r.summary.max_temperature_rise_k.expect("the ball AB models heat");
+    assert!(rise > 0.5, "{rise}");
+    let last = r.history.last().unwrap().contact[0].temperature_rises.unwrap();
+    let balls = last[2];
+    assert!(last.iter().all(|&t| t <= balls + 1e-9), "balls are the hottest node: {last:?}");
+    // Thermal growth feeds back into the ball contacts: without it the drop differs.
+    let o2: Vec<catcher::case::Override> =
+        ["drop.duration_s=0.3", "bearing.thermal.expansion_per_k=0"].iter().map(|s| s.parse().unwrap()).collect();
+    let c2 = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &o2).unwrap();
+    let r2 = simulate_drop(&c2.name, c2.model.clone(), &c2.settings, &mut |_| {});
+    assert_ne!(r.summary.max_subsurface_shear_pa, r2.summary.max_subsurface_shear_pa);
+}

@@ -4,6 +4,7 @@
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::{AuxBearing, BallBearing, DragTorque, FatigueSettings, RingBearing};
 use crate::model::component::Component;
+use crate::model::thermal::{BearingThermal, ThermalGeometry};
 use crate::model::contact::{LineContact, PointContact, ShaftRaceContact, StribeckFriction};
 use crate::model::material::Material;
 use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor, TimoshenkoElement};
@@ -263,7 +264,49 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64) -> Result<Bal
     let inner_race_mass = ring(inner_raceway, bore);
     let inner_race_spin_inertia = inner_race_mass * ((inner_raceway / 2.0).powi(2) + (bore / 2.0).powi(2)) / 2.0;
     let shaft = rotor.elements[at.min(n_nodes - 2)].material;
+    let ball_mass = material.density * pi * d.powi(3) / 6.0;
+    let outer_race_mass = ring(outer_diameter, outer_raceway);
+    let th = &b.thermal;
+    let thermal = if th.enabled {
+        let housing_d = th.housing_diameter_mm.map_or(outer_diameter + 0.040, |v| v * MM);
+        if housing_d <= outer_diameter {
+            return Err(CaseError::invalid(f("thermal.housing_diameter_mm"), format!("must exceed the outer diameter ({:.2} mm), got {}", outer_diameter / MM, housing_d / MM)));
+        }
+        let housing_l = th.housing_length_mm.map_or(2.0 * width, |v| v * MM);
+        let shaft_l = positive(&f("thermal.shaft_length_mm"), th.shaft_length_mm)? * MM;
+        let cp = positive(&f("thermal.specific_heat_j_per_kg_k"), th.specific_heat_j_per_kg_k)?;
+        let rho = material.density;
+        let capacities = [
+            rho * pi * (bore / 2.0).powi(2) * shaft_l * cp,
+            inner_race_mass * cp,
+            b.n_balls as f64 * ball_mass * cp,
+            outer_race_mass * cp,
+            rho * pi / 4.0 * (housing_d * housing_d - outer_diameter * outer_diameter) * housing_l * cp,
+        ];
+        Some(BearingThermal::new(ThermalGeometry {
+            shaft_radius: bore / 2.0,
+            inner_raceway_radius: inner_raceway / 2.0,
+            outer_raceway_radius: outer_raceway / 2.0,
+            outer_radius: outer_diameter / 2.0,
+            housing_radius: housing_d / 2.0,
+            housing_length: positive(&f("thermal.housing_length_mm"), housing_l / MM)? * MM,
+            width,
+            ball_radius: d / 2.0,
+            n_balls: b.n_balls,
+            shaft_length: shaft_l,
+            k_steel: positive(&f("thermal.k_steel_w_per_m_k"), th.k_steel_w_per_m_k)?,
+            k_lubricant: positive(&f("thermal.k_lubricant_w_per_m_k"), th.k_lubricant_w_per_m_k)?,
+            h_housing: positive(&f("thermal.h_housing_w_per_m2_k"), th.h_housing_w_per_m2_k)?,
+            h_shaft: positive(&f("thermal.h_shaft_w_per_m2_k"), th.h_shaft_w_per_m2_k)?,
+            capacities,
+            expansion: non_negative(&f("thermal.expansion_per_k"), th.expansion_per_k)?,
+            poisson: material.poisson_ratio,
+        }))
+    } else {
+        None
+    };
     Ok(BallBearing {
+        thermal,
         name: b.name.clone(),
         node: at,
         shaft: ShaftRaceContact {
@@ -282,10 +325,10 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64) -> Result<Bal
         inner_contact: PointContact::new(d / 2.0, d / 2.0, inner_raceway / 2.0, -f_i * d, &material, &material),
         outer_contact: PointContact::new(d / 2.0, d / 2.0, -outer_raceway / 2.0, -f_o * d, &material, &material),
         ball_contact_damping: non_negative(&f("ball_contact_damping_s_per_m"), b.ball_contact_damping_s_per_m)?,
-        ball_mass: material.density * pi * d.powi(3) / 6.0,
+        ball_mass,
         inner_race_mass,
         inner_race_spin_inertia,
-        outer_race_mass: ring(outer_diameter, outer_raceway),
+        outer_race_mass,
         drag: build_drag(b.drag.as_ref(), &f)?,
         support: build_support(&b.support, &f)?,
         gravity,

@@ -181,6 +181,72 @@ pub struct BallSpec {
     pub support: SupportSpec,
     #[serde(default)]
     pub fatigue: FatigueSpec,
+    #[serde(default)]
+    pub thermal: ThermalSpec,
+}
+
+/// Lumped thermal network (section 2.3, Table 1). Thermal masses come from the geometry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThermalSpec {
+    /// Model heat and thermal growth; default true.
+    #[serde(default = "yes")]
+    pub enabled: bool,
+    /// Housing outer diameter, mm; default: bearing outer diameter + 40 mm.
+    pub housing_diameter_mm: Option<f64>,
+    /// Housing length, mm; default: twice the bearing width.
+    pub housing_length_mm: Option<f64>,
+    /// Shaft length conducting to the ambient, mm; default 100.
+    #[serde(default = "default_shaft_length")]
+    pub shaft_length_mm: f64,
+    /// Conductivity of steel, W/(m·K); default 45.
+    #[serde(default = "default_k_steel")]
+    pub k_steel_w_per_m_k: f64,
+    /// Conductivity of the lubricant, W/(m·K); default 0.13 (mineral oil/grease).
+    #[serde(default = "default_k_lubricant")]
+    pub k_lubricant_w_per_m_k: f64,
+    /// Convection at the housing and the shaft end, W/(m²·K); defaults 20 and 50.
+    #[serde(default = "default_h_housing")]
+    pub h_housing_w_per_m2_k: f64,
+    #[serde(default = "default_h_shaft")]
+    pub h_shaft_w_per_m2_k: f64,
+    /// Specific heat of steel, J/(kg·K); default 460.
+    #[serde(default = "default_cp")]
+    pub specific_heat_j_per_kg_k: f64,
+    /// Thermal expansion coefficient, 1/K; default 11.7e-6.
+    #[serde(default = "default_expansion")]
+    pub expansion_per_k: f64,
+}
+
+impl Default for ThermalSpec {
+    fn default() -> Self {
+        toml::from_str("").expect("all thermal fields have defaults")
+    }
+}
+
+fn yes() -> bool {
+    true
+}
+fn default_shaft_length() -> f64 {
+    100.0
+}
+fn default_k_steel() -> f64 {
+    45.0
+}
+fn default_k_lubricant() -> f64 {
+    0.13
+}
+fn default_h_housing() -> f64 {
+    20.0
+}
+fn default_h_shaft() -> f64 {
+    50.0
+}
+fn default_cp() -> f64 {
+    460.0
+}
+fn default_expansion() -> f64 {
+    11.7e-6
 }
 
 /// Inner-race fatigue life inputs (section 2.4).

@@ -47,6 +47,9 @@ pub struct ContactReport {
     pub slip_velocity: f64,
     /// Frictional power dissipated at the contact, W (eq. 32).
     pub friction_power: f64,
+    /// Temperature rises of the thermal network's nodes, K (shaft, inner race,
+    /// balls, outer race, housing), for bearings that model heat.
+    pub temperature_rises: Option<[f64; 5]>,
 }
 
 /// The component contract.

@@ -7,6 +7,7 @@ pub mod contact;
 pub mod material;
 pub mod rotor;
 pub mod support;
+pub mod thermal;
 
 /// Standard gravity, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.806_65;

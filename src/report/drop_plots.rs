@@ -180,6 +180,27 @@ pub fn write_drop_plots(dir: &Path, case: &BuiltCase, history: &[HistoryRecord])
             dots: false,
         });
     }
+    for (i, b) in model.bearings.iter().enumerate() {
+        if history.first().is_none_or(|r| r.contact[i].temperature_rises.is_none()) {
+            continue;
+        }
+        let series: Vec<Series> = crate::model::thermal::NODE_NAMES
+            .iter()
+            .enumerate()
+            .map(|(k, name)| Series {
+                name: name.replace('_', " "),
+                points: history.iter().map(|r| (r.t, r.contact[i].temperature_rises.map_or(f64::NAN, |t| t[k]))).collect(),
+                dots: false,
+            })
+            .collect();
+        line_chart(
+            &dir.join(format!("temperatures_{}.svg", b.name())),
+            &format!("{}: temperature rise of bearing '{}' above ambient (Fig. 19)", case.name, b.name()),
+            "time [s]",
+            "temperature rise [K]",
+            &series,
+        )?;
+    }
     line_chart(&dir.join("speeds.svg"), &format!("{}: rotor and race spin speed", case.name), "time [s]", "speed [rpm]", &speeds)?;
     Ok(())
 }

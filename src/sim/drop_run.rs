@@ -106,6 +106,7 @@ struct BearingTrack {
     friction_energy: f64,
     last_friction_power: f64,
     sample_position: [f64; 2],
+    max_temperature_rise: Option<f64>,
     /// Orbit angle turned in each of the last samples, and whether the shaft touched then.
     window: std::collections::VecDeque<(f64, bool)>,
 }
@@ -164,6 +165,7 @@ impl<'a> Recorder<'a> {
                 friction_energy: 0.0,
                 last_friction_power: 0.0,
                 sample_position: [0.0, 0.0],
+                max_temperature_rise: None,
                 window: Default::default(),
             })
             .collect();
@@ -196,6 +198,10 @@ impl<'a> Recorder<'a> {
             let report = self.system.bearing_report(y, i);
             let port = self.system.bearing_port(y, i);
             track.peak_force = track.peak_force.max(report.normal_force);
+            if let Some(rises) = report.temperature_rises {
+                let hottest = rises.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                track.max_temperature_rise = Some(track.max_temperature_rise.map_or(hottest, |m: f64| m.max(hottest)));
+            }
             track.max_penetration = track.max_penetration.max(report.penetration);
             if report.normal_force > 0.0 && track.first_contact.is_none() {
                 track.first_contact = Some(t);
@@ -312,6 +318,7 @@ impl<'a> Recorder<'a> {
                 fatigue_life_drops: damage[i].as_ref().map(|d| d.fatigue_life_drops),
                 worst_segment: damage[i].as_ref().map(|d| d.worst_segment),
                 max_subsurface_shear_pa: damage[i].as_ref().map(|d| d.max_subsurface_shear_pa),
+                max_temperature_rise_k: track.max_temperature_rise,
             });
         }
         let ambs: Vec<AmbSummary> = sys
@@ -348,7 +355,7 @@ impl<'a> Recorder<'a> {
                 .try_fold(0.0_f64, |acc, t| t.map(|t| acc.max(t))),
             fatigue_life_drops: bearings.iter().filter_map(|b| b.fatigue_life_drops).reduce(f64::min),
             max_subsurface_shear_pa: bearings.iter().filter_map(|b| b.max_subsurface_shear_pa).reduce(f64::max),
-            max_temperature_rise_k: None,
+            max_temperature_rise_k: bearings.iter().filter_map(|b| b.max_temperature_rise_k).reduce(f64::max),
             simulated_time_s: stats.t_end,
             integrator: integrator.to_string(),
             steps: stats.steps,

@@ -45,6 +45,8 @@ pub struct BearingSummary {
     pub worst_segment: Option<usize>,
     /// Largest orthogonal sub-surface shear stress τ0, Pa (eq. 37).
     pub max_subsurface_shear_pa: Option<f64>,
+    /// Largest temperature rise of any thermal node, K (bearings that model heat).
+    pub max_temperature_rise_k: Option<f64>,
 }
 
 /// Per magnetic bearing.
@@ -76,7 +78,7 @@ pub struct DropSummary {
     /// Lowest fatigue life over the bearings, drops to failure.
     pub fatigue_life_drops: Option<f64>,
     pub max_subsurface_shear_pa: Option<f64>,
-    /// Not modelled yet (the thermal network comes with issue 3's next part).
+    /// Largest temperature rise over the bearings, K.
     pub max_temperature_rise_k: Option<f64>,
     pub simulated_time_s: f64,
     pub integrator: String,

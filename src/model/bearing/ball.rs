@@ -6,13 +6,16 @@
 //!
 //! States: inner race `[u_y, u_z, v_y, v_z, ω_i, θ_i]`, outer race
 //! `[w_y, w_z, ẇ_y, ẇ_z]`, cage angle θ_c, then `[r_j, ṙ_j]` for each ball
-//! (radial displacement from the pitch circle), then the support's own.
+//! (radial displacement from the pitch circle), then the five temperature
+//! rises of the thermal network (shaft, inner race, balls, outer race,
+//! housing) when it is on, then the support's own.
 //! Ball j sits at φ_j = θ_c + 2πj/Z; the cage turns kinematically at
 //! `ω_c = ω_i (1 − D cos α₀/d_m)/2` (outer race not turning).
 
 use crate::model::component::{Component, ContactReport, PortLoad, RotorPort};
 use crate::model::contact::{PointContact, RaceMotion, ShaftRaceContact};
 use crate::model::support::{Support, SupportLaw};
+use crate::model::thermal::BearingThermal;
 
 use super::drag_torque::DragTorque;
 
@@ -46,6 +49,8 @@ pub struct BallBearing {
     pub gravity: f64,
     /// Fatigue bookkeeping of the inner race (section 2.4).
     pub fatigue: FatigueSettings,
+    /// Lumped thermal network (section 2.3); its expansions enter the ball contacts.
+    pub thermal: Option<BearingThermal>,
 }
 
 /// Inputs of the inner-race fatigue life, eqs. (37)–(43).
@@ -84,10 +89,31 @@ impl BallBearing {
         (stiffness * delta * delta.sqrt() * (1.0 + 1.5 * damping * rate)).max(0.0)
     }
 
-    /// Ball loads and their rates of change, eqs. (11)–(14), for states `x`.
+    fn n_thermal(&self) -> usize {
+        if self.thermal.is_some() { 5 } else { 0 }
+    }
+
+    fn thermal_offset(&self) -> usize {
+        RACE_STATES + 2 * self.n_balls
+    }
+
+    /// Temperature rises of the network nodes, K (`None` without the network).
+    pub fn temperature_rises(&self, x: &[f64]) -> Option<[f64; 5]> {
+        self.thermal.as_ref().map(|_| {
+            let o = self.thermal_offset();
+            [x[o], x[o + 1], x[o + 2], x[o + 3], x[o + 4]]
+        })
+    }
+
+    /// Ball loads and their rates of change, eqs. (9)–(14), for states `x`,
+    /// with the thermal growths of eqs. (34)–(36) in the penetrations.
     /// Calls `each(j, unit vector e_j, load)` for every ball.
     #[inline]
     fn balls(&self, x: &[f64], mut each: impl FnMut(usize, [f64; 2], BallLoad, f64)) {
+        let (eps_i, eps_e, eps_b) = match &self.thermal {
+            Some(t) => t.expansions(&x[self.thermal_offset()..self.thermal_offset() + 5]),
+            None => (0.0, 0.0, 0.0),
+        };
         let (ui, vi, wo, omega_c) = ([x[0], x[1]], [x[2], x[3]], [x[6], x[7]], self.cage_speed(x[4]));
         let theta_c = x[10];
         let pitch = 2.0 * std::f64::consts::PI / self.n_balls as f64;
@@ -103,8 +129,8 @@ impl BallBearing {
             let u_rate = vi[0] * e[0] + vi[1] * e[1] + omega_c * (ui[0] * t[0] + ui[1] * t[1]);
             let w_r = wo[0] * e[0] + wo[1] * e[1];
             let w_rate = x[8] * e[0] + x[9] * e[1] + omega_c * (wo[0] * t[0] + wo[1] * t[1]);
-            let inner = Self::hertz(self.inner_contact.stiffness, beta, u_r - r - qd, u_rate - r_dot);
-            let outer = Self::hertz(self.outer_contact.stiffness, beta, r - w_r - qd, r_dot - w_rate);
+            let inner = Self::hertz(self.inner_contact.stiffness, beta, u_r - r - qd + eps_i + eps_b, u_rate - r_dot);
+            let outer = Self::hertz(self.outer_contact.stiffness, beta, r - w_r - qd + eps_b - eps_e, r_dot - w_rate);
             each(j, e, BallLoad { angle, inner, outer }, omega_c);
         }
     }
@@ -132,10 +158,10 @@ impl Component for BallBearing {
         self.shaft.clearance
     }
     fn n_states(&self) -> usize {
-        RACE_STATES + 2 * self.n_balls + self.support.n_states()
+        RACE_STATES + 2 * self.n_balls + self.n_thermal() + self.support.n_states()
     }
     fn initial_state(&self, x: &mut [f64]) {
-        let n = RACE_STATES + 2 * self.n_balls;
+        let n = RACE_STATES + 2 * self.n_balls + self.n_thermal();
         x[..n].fill(0.0);
         self.support.initial_state(&mut x[n..]);
     }
@@ -147,7 +173,9 @@ impl Component for BallBearing {
             scale[RACE_STATES + 2 * j] = d;
             scale[RACE_STATES + 2 * j + 1] = d * 1e3;
         }
-        let n = RACE_STATES + 2 * self.n_balls;
+        let o = self.thermal_offset();
+        scale[o..o + self.n_thermal()].fill(1.0);
+        let n = o + self.n_thermal();
         self.support.state_scales(&mut scale[n..]);
     }
 
@@ -155,7 +183,7 @@ impl Component for BallBearing {
     fn rhs(&self, port: &RotorPort, x: &[f64], dx: &mut [f64]) -> PortLoad {
         let s = self.shaft.evaluate(port, &Self::race(x));
         let on_shaft = s.force_on_shaft();
-        let n = RACE_STATES + 2 * self.n_balls;
+        let n = self.thermal_offset() + self.n_thermal();
         // Balls, eq. (17): m_b r̈ = Q_i − Q_e + m_b (d_m/2 + r) ω_c² (centrifugal).
         let (mut f_inner, mut f_outer) = ([0.0, 0.0], [0.0, 0.0]);
         let half_pitch = 0.5 * self.pitch_diameter;
@@ -173,8 +201,17 @@ impl Component for BallBearing {
         dx[1] = x[3];
         dx[2] = (f_inner[0] - on_shaft[0]) / self.inner_race_mass;
         dx[3] = (f_inner[1] - on_shaft[1]) / self.inner_race_mass - self.gravity;
-        let torque = self.shaft.race_radius() * s.friction_force + self.drag.torque(x[4], s.normal_force);
+        let drag = self.drag.torque(x[4], s.normal_force);
+        let torque = self.shaft.race_radius() * s.friction_force + drag;
         dx[4] = torque / self.inner_race_spin_inertia;
+        // Heat, eqs. (29)–(32): bearing losses shared by the ball contacts
+        // (¼ inner race, ½ balls, ¼ outer race), shaft sliding shared by shaft and inner race.
+        if let Some(t) = &self.thermal {
+            let (bearing_loss, sliding) = ((drag * x[4]).abs(), (s.friction_force * s.slip).abs());
+            let heat = [0.5 * sliding, 0.5 * sliding + 0.25 * bearing_loss, 0.5 * bearing_loss, 0.25 * bearing_loss, 0.0];
+            let o = self.thermal_offset();
+            t.rates(&x[o..o + 5], &heat, &mut dx[o..o + 5]);
+        }
         dx[5] = x[4];
         // Outer race, eq. (16): balls plus the support.
         let housing = self.support.evaluate([x[6], x[7]], [x[8], x[9]], &x[n..], &mut dx[n..]);
@@ -202,12 +239,13 @@ impl Component for BallBearing {
             race_surface_speed: x[4] * self.shaft.race_radius(),
             slip_velocity: s.slip,
             friction_power: (s.friction_force * s.slip).abs(),
+            temperature_rises: self.temperature_rises(x),
         }
     }
 
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64 {
         let s = self.shaft.evaluate(port, &Self::race(x));
-        let n = RACE_STATES + 2 * self.n_balls;
+        let n = self.thermal_offset() + self.n_thermal();
         let mut e = 0.5 * self.inner_race_mass * (x[2] * x[2] + x[3] * x[3])
             + 0.5 * self.inner_race_spin_inertia * x[4] * x[4]
             + 0.5 * self.outer_race_mass * (x[8] * x[8] + x[9] * x[9])

@@ -90,6 +90,7 @@ impl Component for RingBearing {
             race_surface_speed: x[4] * self.shaft.race_radius(),
             slip_velocity: s.slip,
             friction_power: (s.friction_force * s.slip).abs(),
+            temperature_rises: None,
         }
     }
 
