@@ -79,19 +79,7 @@ impl Component for RingBearing {
     }
 
     fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport {
-        let s = self.shaft.evaluate(port, &race(x));
-        ContactReport {
-            normal_force: s.normal_force,
-            penetration: s.penetration,
-            relative_position: s.relative,
-            race_position: [x[0], x[1]],
-            race_speed: x[4],
-            shaft_surface_speed: port.spin_speed * self.shaft.shaft_radius,
-            race_surface_speed: x[4] * self.shaft.race_radius(),
-            slip_velocity: s.slip,
-            friction_power: (s.friction_force * s.slip).abs(),
-            temperature_rises: None,
-        }
+        self.shaft.report(port, &race(x), None)
     }
 
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64 {

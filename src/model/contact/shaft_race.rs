@@ -2,7 +2,7 @@
 //! Hertzian line contact (eq. 22) with Stribeck friction (eqs. 24–27). Shared
 //! by every auxiliary-bearing type whose race the shaft touches.
 
-use crate::model::component::RotorPort;
+use crate::model::component::{ContactReport, RotorPort};
 
 use super::line_contact::LineContact;
 use super::stribeck::StribeckFriction;
@@ -77,6 +77,23 @@ impl ShaftRaceContact {
         let normal_force = self.contact.normal_force(penetration, rate);
         let friction_force = self.friction.coefficient(slip) * normal_force;
         ShaftRaceState { normal_force, friction_force, penetration, normal, relative, slip }
+    }
+
+    /// The contact quantities results are made of, for a race at `race`.
+    pub fn report(&self, port: &RotorPort, race: &RaceMotion, temperature_rises: Option<[f64; 5]>) -> ContactReport {
+        let s = self.evaluate(port, race);
+        ContactReport {
+            normal_force: s.normal_force,
+            penetration: s.penetration,
+            relative_position: s.relative,
+            race_position: race.position,
+            race_speed: race.spin,
+            shaft_surface_speed: port.spin_speed * self.shaft_radius,
+            race_surface_speed: race.spin * self.race_radius(),
+            slip_velocity: s.slip,
+            friction_power: (s.friction_force * s.slip).abs(),
+            temperature_rises,
+        }
     }
 
     /// Signed gap, m: positive while apart.
