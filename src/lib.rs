@@ -16,6 +16,7 @@
 
 pub mod analysis;
 pub mod case;
+pub mod fit;
 pub mod life;
 pub mod model;
 pub mod report;

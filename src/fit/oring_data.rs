@@ -1,0 +1,109 @@
+//! O-ring data files: CSV with columns `frequency_hz, stiffness_n_per_m,
+//! loss_factor` (K_s of eq. 72 and γ of eq. 76), preceded by `# key: value`
+//! metadata lines (material, squeeze_ratio_percent, cross_section_mm,
+//! temperature_c, source, synthetic).
+
+use std::path::Path;
+
+/// One measured point: complex stiffness `K* = K_s (1 + iγ)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OringPoint {
+    pub frequency_hz: f64,
+    pub stiffness: f64,
+    pub loss_factor: f64,
+}
+
+/// A data set with its metadata.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OringData {
+    pub metadata: Vec<(String, String)>,
+    pub points: Vec<OringPoint>,
+}
+
+impl OringData {
+    pub fn meta(&self, key: &str) -> Option<&str> {
+        self.metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+    }
+
+    /// Squeeze ratio of the data set, %, from its metadata.
+    pub fn squeeze_ratio_percent(&self) -> Option<f64> {
+        self.meta("squeeze_ratio_percent").and_then(|v| v.parse().ok())
+    }
+
+    /// Parses the CSV text; errors name the line.
+    pub fn parse(text: &str, origin: &str) -> Result<Self, String> {
+        let mut metadata = Vec::new();
+        let mut points = Vec::new();
+        let mut header_seen = false;
+        for (i, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() {
+                continue;
+            }
+            if let Some(m) = line.strip_prefix('#') {
+                if let Some((k, v)) = m.split_once(':') {
+                    metadata.push((k.trim().to_string(), v.trim().to_string()));
+                }
+                continue;
+            }
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            if !header_seen && fields.first().is_some_and(|f| f.parse::<f64>().is_err()) {
+                let expected = ["frequency_hz", "stiffness_n_per_m", "loss_factor"];
+                if fields != expected {
+                    return Err(format!("{origin}: line {}: header must be {}, got {}", i + 1, expected.join(","), fields.join(",")));
+                }
+                header_seen = true;
+                continue;
+            }
+            let num = |k: usize, name: &str| -> Result<f64, String> {
+                fields.get(k).and_then(|f| f.parse::<f64>().ok()).filter(|v| v.is_finite()).ok_or_else(|| {
+                    format!("{origin}: line {}: {name} missing or not a number", i + 1)
+                })
+            };
+            let p = OringPoint { frequency_hz: num(0, "frequency_hz")?, stiffness: num(1, "stiffness_n_per_m")?, loss_factor: num(2, "loss_factor")? };
+            if p.frequency_hz <= 0.0 || p.stiffness <= 0.0 || p.loss_factor < 0.0 {
+                return Err(format!(
+                    "{origin}: line {}: need frequency_hz > 0, stiffness_n_per_m > 0, loss_factor ≥ 0, got {}, {}, {}",
+                    i + 1, p.frequency_hz, p.stiffness, p.loss_factor
+                ));
+            }
+            points.push(p);
+        }
+        if points.len() < 3 {
+            return Err(format!("{origin}: needs at least 3 data points, got {}", points.len()));
+        }
+        points.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+        Ok(Self { metadata, points })
+    }
+
+    pub fn read(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read '{}': {e}", path.display()))?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// CSV text of the data set.
+    pub fn to_csv(&self) -> String {
+        let mut s: String = self.metadata.iter().map(|(k, v)| format!("# {k}: {v}\n")).collect();
+        s.push_str("frequency_hz,stiffness_n_per_m,loss_factor\n");
+        for p in &self.points {
+            s.push_str(&format!("{},{:.6e},{:.5}\n", p.frequency_hz, p.stiffness, p.loss_factor));
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_metadata_and_points_and_names_bad_lines() {
+        let text = "# material: Viton 70\n# squeeze_ratio_percent: 10\nfrequency_hz,stiffness_n_per_m,loss_factor\n100,2e6,0.4\n10,1e6,0.3\n1000,4e6,0.5\n";
+        let d = OringData::parse(text, "t").unwrap();
+        assert_eq!(d.points[0].frequency_hz, 10.0);
+        assert_eq!(d.squeeze_ratio_percent(), Some(10.0));
+        assert_eq!(OringData::parse(&d.to_csv(), "t").unwrap().points.len(), 3);
+        let e = OringData::parse(&text.replace("100,2e6", "100,-2e6"), "t").unwrap_err();
+        assert!(e.contains("line 4"), "{e}");
+    }
+}
