@@ -88,3 +88,22 @@ fn bad_overrides_and_arguments_give_status_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read case file"));
 }
+
+#[test]
+fn fit_oring_writes_a_stable_passive_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = catcher().args(["fit-oring", "data/oring/synthetic-viton70-squeeze20.csv", "--out"]).arg(dir.path()).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("model.json")).unwrap()).unwrap();
+    let poles = m["poles"].as_array().unwrap();
+    assert!(!poles.is_empty());
+    assert!(poles.iter().all(|p| p[0].as_f64().unwrap() < 0.0), "stable");
+    assert!(m["residues"].as_array().unwrap().iter().all(|r| r[0].as_f64().unwrap() <= 0.0), "passive: non-negative moduli");
+    assert!(m["direct"].as_f64().unwrap() > 0.0);
+    let ss = &m["state_space"];
+    assert_eq!(ss["a"].as_array().unwrap().len(), poles.len());
+    assert!(m["fit"]["max_relative_error"].as_f64().unwrap() <= 0.05);
+    assert!(dir.path().join("fit.svg").exists() && dir.path().join("fit.png").exists());
+    let bad = catcher().args(["fit-oring", "no/such.csv"]).output().unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}

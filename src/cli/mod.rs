@@ -3,6 +3,7 @@
 mod bearing_stiffness;
 mod bench;
 mod calibrate;
+mod fit_oring;
 mod modes;
 mod rainflow;
 mod simulate;
@@ -42,6 +43,10 @@ pub enum Command {
     CalibrateLife(calibrate::Args),
     /// Linearised radial stiffness of the case's ball bearings vs speed (Fig. 14).
     BearingStiffness(bearing_stiffness::Args),
+    /// Fit a stable, passive rational model to O-ring stiffness data.
+    FitOring(fit_oring::Args),
+    /// Write the illustrative (synthetic) O-ring data sets.
+    OringSynthetic(fit_oring::SyntheticArgs),
 }
 
 /// Bad command-line input (exit status 2).
@@ -78,6 +83,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Rainflow(a) => rainflow::run(a),
         Command::CalibrateLife(a) => calibrate::run(a),
         Command::BearingStiffness(a) => bearing_stiffness::run(a),
+        Command::FitOring(a) => fit_oring::run(a),
+        Command::OringSynthetic(a) => fit_oring::synthetic(a),
     }
 }
 

@@ -8,7 +8,7 @@ mod study_plots;
 pub use drop_plots::{write_damage_plots, write_drop_plots};
 pub use history_csv::write_history_csv;
 pub use png::svg_to_png;
-pub use study_plots::{write_map_plots, write_pareto_plot};
+pub use study_plots::{write_fit_plot, write_map_plots, write_pareto_plot};
 
 use std::path::Path;
 

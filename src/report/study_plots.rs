@@ -189,3 +189,47 @@ pub fn write_pareto_plot(dir: &Path, study: &str, entries: &[ParetoEntry], x: Me
     root.present()?;
     save_both(&path)
 }
+
+/// `fit.svg/png`: storage stiffness and loss factor vs frequency, data and fit.
+pub fn write_fit_plot(dir: &Path, data: &crate::fit::OringData, model: &crate::fit::RelaxationModel) -> PlotResult {
+    let path = dir.join("fit.svg");
+    let (f0, f1) = (data.points[0].frequency_hz / 2.0, data.points.last().unwrap().frequency_hz * 2.0);
+    let curve: Vec<(f64, f64, f64)> = (0..200)
+        .map(|i| {
+            let f = f0 * (f1 / f0).powf(i as f64 / 199.0);
+            let (re, im) = model.stiffness(2.0 * std::f64::consts::PI * f);
+            (f, re, im / re)
+        })
+        .collect();
+    let root = SVGBackend::new(&path, (900, 700)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (upper, lower) = root.split_vertically(350);
+    let title = format!("O-ring fit: {} relaxation terms", model.rates.len());
+    let kmax = data.points.iter().map(|p| p.stiffness).chain(curve.iter().map(|c| c.1)).fold(0.0, f64::max) * 1.1;
+    let kmin = data.points.iter().map(|p| p.stiffness).chain(curve.iter().map(|c| c.1)).fold(f64::INFINITY, f64::min) * 0.9;
+    let mut top = ChartBuilder::on(&upper)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(80)
+        .build_cartesian_2d((f0..f1).log_scale(), (kmin..kmax).log_scale())?;
+    top.configure_mesh().x_desc("frequency [Hz]").y_desc("storage stiffness K_s [N/m]").draw()?;
+    top.draw_series(LineSeries::new(curve.iter().map(|c| (c.0, c.1)), RGBColor(31, 119, 180).stroke_width(2)))?
+        .label("fit")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RGBColor(31, 119, 180)));
+    top.draw_series(data.points.iter().map(|p| Circle::new((p.frequency_hz, p.stiffness), 3, RGBColor(214, 39, 40).filled())))?
+        .label("data")
+        .legend(|(x, y)| Circle::new((x + 8, y), 3, RGBColor(214, 39, 40).filled()));
+    top.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
+    let gmax = data.points.iter().map(|p| p.loss_factor).chain(curve.iter().map(|c| c.2)).fold(0.0, f64::max) * 1.15;
+    let mut bottom = ChartBuilder::on(&lower)
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(80)
+        .build_cartesian_2d((f0..f1).log_scale(), 0.0..gmax)?;
+    bottom.configure_mesh().x_desc("frequency [Hz]").y_desc("loss factor γ").draw()?;
+    bottom.draw_series(LineSeries::new(curve.iter().map(|c| (c.0, c.2)), RGBColor(31, 119, 180).stroke_width(2)))?;
+    bottom.draw_series(data.points.iter().map(|p| Circle::new((p.frequency_hz, p.loss_factor), 3, RGBColor(214, 39, 40).filled())))?;
+    root.present()?;
+    save_both(&path)
+}
