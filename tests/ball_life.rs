@@ -57,3 +57,25 @@ fn the_bearing_heats_up_and_its_balls_get_hottest_as_in_fig_19() {
     let r2 = simulate_drop(&c2.name, c2.model.clone(), &c2.settings, &mut |_| {});
     assert_ne!(r.summary.max_subsurface_shear_pa, r2.summary.max_subsurface_shear_pa);
 }
+
+#[test]
+fn softer_o_rings_let_the_rotor_closer_to_the_amb_as_in_fig_61() {
+    let run_at = |squeeze: &str| {
+        let o: Vec<catcher::case::Override> =
+            ["drop.duration_s=0.15", &format!("bearing.support.squeeze_ratio_percent={squeeze}")].iter().map(|s| s.parse().unwrap()).collect();
+        let c = load(Path::new("studies/cases/ball-oring-mu035.toml"), &o).unwrap();
+        simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {}).summary
+    };
+    let (soft, stiff) = std::thread::scope(|s| {
+        let a = s.spawn(|| run_at("5"));
+        let b = s.spawn(|| run_at("30"));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert_eq!(soft.status, DropStatus::Completed);
+    assert!(soft.max_deflection_ratio > stiff.max_deflection_ratio, "{} vs {}", soft.max_deflection_ratio, stiff.max_deflection_ratio);
+    assert!(soft.peak_contact_force_n < stiff.peak_contact_force_n);
+    // Outside the data's squeeze range the case is refused, naming the field.
+    let o: catcher::case::Override = "bearing.support.squeeze_ratio_percent=40".parse().unwrap();
+    let e = load(Path::new("studies/cases/ball-oring-mu035.toml"), &[o]).unwrap_err().to_string();
+    assert!(e.contains("squeeze_ratio_percent") && e.contains("outside"), "{e}");
+}

@@ -60,7 +60,13 @@ fn node(field: &str, n: usize, n_nodes: usize) -> Result<usize, CaseError> {
 }
 
 /// Validates `spec` and builds the model; `default_name` names an unnamed case.
+/// Data files named in the case are read relative to the working directory.
 pub fn build(spec: &CaseSpec, default_name: &str) -> Result<BuiltCase, CaseError> {
+    build_in(spec, default_name, std::path::Path::new("."))
+}
+
+/// As [`build`], with data files relative to `base_dir` (the case file's folder).
+pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path) -> Result<BuiltCase, CaseError> {
     let rotor = build_rotor(&spec.rotor)?;
     let n_nodes = rotor.n_nodes();
     let gravity = non_negative("drop.gravity_m_s2", spec.drop.gravity_m_s2)?;
@@ -73,7 +79,7 @@ pub fn build(spec: &CaseSpec, default_name: &str) -> Result<BuiltCase, CaseError
         let r = match b {
             BearingSpec::Ring(r) => r,
             BearingSpec::Ball(ball) => {
-                bearings.push(AuxBearing::Ball(build_ball(ball, i, &rotor, gravity)?));
+                bearings.push(AuxBearing::Ball(build_ball(ball, i, &rotor, gravity, base_dir)?));
                 continue;
             }
         };
@@ -88,7 +94,7 @@ pub fn build(spec: &CaseSpec, default_name: &str) -> Result<BuiltCase, CaseError
         let width = positive(&f("width_mm"), r.width_mm)? * MM;
         let friction = build_friction(&r.friction, &f)?;
         let drag = build_drag(r.drag.as_ref(), &f)?;
-        let support = build_support(&r.support, &f)?;
+        let support = build_support(&r.support, &f, base_dir)?;
         bearings.push(AuxBearing::Ring(RingBearing {
             name: r.name.clone(),
             node: at,
@@ -190,8 +196,31 @@ fn build_drag(d: Option<&DragSpec>, f: &dyn Fn(&str) -> String) -> Result<DragTo
     })
 }
 
-fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String) -> Result<Support, CaseError> {
+fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String, base_dir: &std::path::Path) -> Result<Support, CaseError> {
     Ok(match s {
+        SupportSpec::Oring { data, squeeze_ratio_percent, n_rings, terms, target_error } => {
+            let sets = data
+                .iter()
+                .map(|p| crate::fit::OringData::read(&base_dir.join(p)))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|m| CaseError::invalid(f("support.data"), m))?;
+            if terms == &Some(0) {
+                return Err(CaseError::invalid(f("support.terms"), "must be ≥ 1, got 0"));
+            }
+            let model = crate::fit::model_at_squeeze(
+                &sets,
+                *squeeze_ratio_percent,
+                *terms,
+                positive(&f("support.target_error"), *target_error)?,
+            )
+            .map_err(|m| CaseError::invalid(f("support.squeeze_ratio_percent"), m))?;
+            Support::Oring(crate::model::support::OringMount {
+                residues: model.residues(),
+                direct: model.direct(),
+                rates: model.rates,
+                n_rings: positive(&f("support.n_rings"), *n_rings)?,
+            })
+        }
         SupportSpec::Fixed { stiffness_n_per_m, damping_ns_per_m } => Support::Fixed(LinearMount {
             stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
             damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
@@ -205,7 +234,7 @@ fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String) -> Result<Support,
 
 /// Ball bearing from its geometry (section 2.1): masses, spin inertia and the
 /// Hertz constants of both ball contacts.
-fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64) -> Result<BallBearing, CaseError> {
+fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &std::path::Path) -> Result<BallBearing, CaseError> {
     let f = |name: &str| format!("bearing[{i}] '{}'.{name}", b.name);
     let n_nodes = rotor.n_nodes();
     let at = node(&f("node"), b.node, n_nodes)?;
@@ -330,7 +359,7 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64) -> Result<Bal
         inner_race_spin_inertia,
         outer_race_mass,
         drag: build_drag(b.drag.as_ref(), &f)?,
-        support: build_support(&b.support, &f)?,
+        support: build_support(&b.support, &f, base_dir)?,
         gravity,
         fatigue: {
             let fs = &b.fatigue;

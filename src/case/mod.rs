@@ -10,7 +10,7 @@ mod error;
 mod overrides;
 mod spec;
 
-pub use build::{BuiltCase, build};
+pub use build::{BuiltCase, build, build_in};
 pub use error::CaseError;
 pub use overrides::{Override, apply_overrides};
 pub use spec::*;
@@ -23,7 +23,7 @@ pub fn load(path: &Path, overrides: &[Override]) -> Result<BuiltCase, CaseError>
         .map_err(|e| CaseError::Io { path: path.display().to_string(), message: e.to_string() })?;
     let default_name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let spec = parse(&text, overrides, &path.display().to_string())?;
-    build(&spec, &default_name)
+    build_in(&spec, &default_name, path.parent().unwrap_or(Path::new(".")))
 }
 
 /// Parses case text (with overrides applied) into a spec, with errors that

@@ -380,6 +380,25 @@ pub enum SupportSpec {
         #[serde(default)]
         damping_ns_per_m: f64,
     },
+    /// Race in elastomer O-rings (chapter V): one ring's frequency-dependent
+    /// stiffness from data files (relative to the case file), fitted and
+    /// interpolated to the squeeze ratio.
+    Oring {
+        data: Vec<String>,
+        squeeze_ratio_percent: f64,
+        #[serde(default = "default_rings")]
+        n_rings: f64,
+        terms: Option<usize>,
+        #[serde(default = "default_fit_error")]
+        target_error: f64,
+    },
+}
+
+fn default_rings() -> f64 {
+    2.0
+}
+fn default_fit_error() -> f64 {
+    0.05
 }
 
 /// The drop event.

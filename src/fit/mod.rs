@@ -3,8 +3,10 @@
 
 mod oring_data;
 mod relaxation_fit;
+mod squeeze_interpolation;
 mod synthetic;
 
 pub use oring_data::{OringData, OringPoint};
 pub use relaxation_fit::{FitError, FitReport, RelaxationModel, fit_relaxation, fit_relaxation_auto, pole_grid};
+pub use squeeze_interpolation::model_at_squeeze;
 pub use synthetic::{FractionalZener, synthetic_viton};

@@ -14,7 +14,7 @@ use super::error::StudyError;
 use super::expand::{Plan, plan};
 use super::spec::StudySpec;
 use super::store::{RunEvent, RunOutcome, RunTask, Store};
-use crate::case::{Override, build, parse};
+use crate::case::{Override, build_in, parse};
 use crate::sim::{DropStatus, history_table, simulate_drop};
 
 /// Rate of the decimated history stored per run, Hz.
@@ -75,7 +75,8 @@ impl LoadedStudy {
 
     pub fn build_case(&self, task: &RunTask) -> Result<crate::case::BuiltCase, StudyError> {
         let spec = parse(&self.base_case_text, &self.overrides(task)?, &self.base_case_path.display().to_string())?;
-        Ok(build(&spec, &self.spec.study.name)?)
+        let dir = self.base_case_path.parent().unwrap_or(Path::new("."));
+        Ok(build_in(&spec, &self.spec.study.name, dir)?)
     }
 
     /// Simulates one run. Never panics the study: errors become failed runs.

@@ -6,8 +6,10 @@
 //! with the rest. A new damper is a new file here plus one arm of [`Support`].
 
 mod linear_mount;
+mod oring;
 
 pub use linear_mount::LinearMount;
+pub use oring::OringMount;
 
 /// The contract every support meets.
 pub trait SupportLaw {
@@ -33,18 +35,22 @@ pub enum Support {
     Fixed(LinearMount),
     /// Race on a spring–damper, e.g. a squirrel cage.
     Spring(LinearMount),
+    /// Race in elastomer O-rings (chapter V).
+    Oring(OringMount),
 }
 
 impl Support {
     fn law(&self) -> &dyn SupportLaw {
         match self {
             Support::Fixed(m) | Support::Spring(m) => m,
+            Support::Oring(m) => m,
         }
     }
     pub fn kind(&self) -> &'static str {
         match self {
             Support::Fixed(_) => "fixed",
             Support::Spring(_) => "spring",
+            Support::Oring(_) => "oring",
         }
     }
 }
@@ -62,6 +68,7 @@ impl SupportLaw for Support {
     fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> [f64; 2] {
         match self {
             Support::Fixed(m) | Support::Spring(m) => m.evaluate(u, v, x, dx),
+            Support::Oring(m) => m.evaluate(u, v, x, dx),
         }
     }
     fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64 {
