@@ -79,3 +79,21 @@ fn softer_o_rings_let_the_rotor_closer_to_the_amb_as_in_fig_61() {
     let e = load(Path::new("studies/cases/ball-oring-mu035.toml"), &[o]).unwrap_err().to_string();
     assert!(e.contains("squeeze_ratio_percent") && e.contains("outside"), "{e}");
 }
+
+#[test]
+fn chapter_v_case_o_rings_lower_the_force_and_without_them_the_rotor_whirls_backwards() {
+    let run = |name: &str, sets: &[&str]| {
+        let o: Vec<catcher::case::Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
+        let c = load(Path::new(&format!("studies/cases/{name}.toml")), &o).unwrap();
+        simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {}).summary
+    };
+    let (oring, fixed) = std::thread::scope(|s| {
+        let a = s.spawn(|| run("ball-oring-mu035", &["drop.duration_s=0.3"]));
+        let b = s.spawn(|| run("ball-fixed-mu035", &["drop.duration_s=0.3", "drop.speed_rpm=10000"]));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(fixed.backward_whirl, "no O-ring, μ_d 0.35: backward whirl (Table 10)");
+    assert!(!oring.backward_whirl);
+    assert!(oring.peak_contact_force_n < fixed.peak_contact_force_n, "{} vs {}", oring.peak_contact_force_n, fixed.peak_contact_force_n);
+    assert!(oring.fatigue_life_drops.unwrap() > 10.0 * fixed.fatigue_life_drops.unwrap());
+}

@@ -105,5 +105,13 @@ mod tests {
         assert_eq!(OringData::parse(&d.to_csv(), "t").unwrap().points.len(), 3);
         let e = OringData::parse(&text.replace("100,2e6", "100,-2e6"), "t").unwrap_err();
         assert!(e.contains("line 4"), "{e}");
+        let e = OringData::parse(&text.replace("10,1e6,0.3", "10,NaN,0.3"), "t").unwrap_err();
+        assert!(e.contains("line 5") && e.contains("stiffness_n_per_m"), "{e}");
+        let e = OringData::parse(&text.replace("1000,4e6,0.5", "1000,4e6"), "t").unwrap_err();
+        assert!(e.contains("line 6") && e.contains("loss_factor"), "{e}");
+        let e = OringData::parse(&text.replace("100,2e6,0.4", "0,2e6,0.4"), "t").unwrap_err();
+        assert!(e.contains("frequency_hz > 0"), "{e}");
+        let e = OringData::parse(&text.replace("frequency_hz,stiffness_n_per_m,loss_factor", "frequency_hz,stiffness"), "t").unwrap_err();
+        assert!(e.contains("header"), "{e}");
     }
 }
