@@ -141,10 +141,6 @@ impl BallBearing {
         self.balls(x, |_, _, l, _| out.push(l));
         out
     }
-
-    fn race(x: &[f64]) -> RaceMotion {
-        RaceMotion { position: [x[0], x[1]], velocity: [x[2], x[3]], spin: x[4] }
-    }
 }
 
 impl Component for BallBearing {
@@ -181,7 +177,7 @@ impl Component for BallBearing {
 
     #[inline]
     fn rhs(&self, port: &RotorPort, x: &[f64], dx: &mut [f64]) -> PortLoad {
-        let s = self.shaft.evaluate(port, &Self::race(x));
+        let s = self.shaft.evaluate(port, &RaceMotion::from_states(x));
         let on_shaft = s.force_on_shaft();
         let n = self.thermal_offset() + self.n_thermal();
         // Balls, eq. (17): m_b r̈ = Q_i − Q_e + m_b (d_m/2 + r) ω_c² (centrifugal).
@@ -228,11 +224,11 @@ impl Component for BallBearing {
     }
 
     fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport {
-        self.shaft.report(port, &Self::race(x), self.temperature_rises(x))
+        self.shaft.report(port, &RaceMotion::from_states(x), self.temperature_rises(x))
     }
 
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64 {
-        let s = self.shaft.evaluate(port, &Self::race(x));
+        let s = self.shaft.evaluate(port, &RaceMotion::from_states(x));
         let n = self.thermal_offset() + self.n_thermal();
         let mut e = 0.5 * self.inner_race_mass * (x[2] * x[2] + x[3] * x[3])
             + 0.5 * self.inner_race_spin_inertia * x[4] * x[4]

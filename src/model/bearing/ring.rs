@@ -30,10 +30,6 @@ pub struct RingBearing {
     pub gravity: f64,
 }
 
-fn race(x: &[f64]) -> RaceMotion {
-    RaceMotion { position: [x[0], x[1]], velocity: [x[2], x[3]], spin: x[4] }
-}
-
 impl Component for RingBearing {
     fn name(&self) -> &str {
         &self.name
@@ -60,7 +56,7 @@ impl Component for RingBearing {
 
     #[inline]
     fn rhs(&self, port: &RotorPort, x: &[f64], dx: &mut [f64]) -> PortLoad {
-        let s = self.shaft.evaluate(port, &race(x));
+        let s = self.shaft.evaluate(port, &RaceMotion::from_states(x));
         let on_shaft = s.force_on_shaft();
         let (own, support_x) = x.split_at(OWN_STATES);
         let (d_own, d_support) = dx.split_at_mut(OWN_STATES);
@@ -79,11 +75,11 @@ impl Component for RingBearing {
     }
 
     fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport {
-        self.shaft.report(port, &race(x), None)
+        self.shaft.report(port, &RaceMotion::from_states(x), None)
     }
 
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64 {
-        let s = self.shaft.evaluate(port, &race(x));
+        let s = self.shaft.evaluate(port, &RaceMotion::from_states(x));
         0.5 * self.mass * (x[2] * x[2] + x[3] * x[3])
             + 0.5 * self.spin_inertia * x[4] * x[4]
             + self.mass * self.gravity * x[1]

@@ -27,6 +27,14 @@ pub struct RaceMotion {
     pub spin: f64,
 }
 
+impl RaceMotion {
+    /// The race from the bearing states `[u_y, u_z, v_y, v_z, ω, …]` every race
+    /// the shaft touches starts with.
+    pub fn from_states(x: &[f64]) -> Self {
+        Self { position: [x[0], x[1]], velocity: [x[2], x[3]], spin: x[4] }
+    }
+}
+
 /// Contact kinematics and forces at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ShaftRaceState {
