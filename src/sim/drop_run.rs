@@ -194,9 +194,10 @@ impl<'a> Recorder<'a> {
             }
         }
         for (i, track) in self.bearings.iter_mut().enumerate() {
-            let c = self.system.model.bearings[i].clearance();
-            let report = self.system.bearing_report(y, i);
+            let bearing = &self.system.model.bearings[i];
+            let c = bearing.clearance();
             let port = self.system.bearing_port(y, i);
+            let report = bearing.report(&port, self.system.bearing_states(y, i));
             track.peak_force = track.peak_force.max(report.normal_force);
             if let Some(rises) = report.temperature_rises {
                 let hottest = rises.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -237,9 +238,10 @@ impl<'a> Recorder<'a> {
         let mut whirl_hz = Vec::with_capacity(n_b);
         let window_len = ((WHIRL_WINDOW / self.sample_dt).round() as usize).max(1);
         for i in 0..n_b {
-            let c = sys.model.bearings[i].clearance();
+            let bearing = &sys.model.bearings[i];
+            let c = bearing.clearance();
             let port = sys.bearing_port(y, i);
-            let report = sys.bearing_report(y, i);
+            let report = bearing.report(&port, sys.bearing_states(y, i));
             let track = &mut self.bearings[i];
             let in_contact = report.penetration > -CONTACT_BAND * c;
             if !self.history.is_empty() {

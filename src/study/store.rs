@@ -222,28 +222,14 @@ impl Store {
     /// Runs left to do: pending ones, those that were running when a previous
     /// process died, and failed ones when `retry_failed`.
     pub async fn pending(&self, study_id: i64, retry_failed: bool) -> Result<Vec<RunTask>, StudyError> {
-        let err = self.err();
-        let statuses = if retry_failed { "('pending','running','failed')" } else { "('pending','running')" };
-        let rows = sqlx::query(&format!(
-            "SELECT r.id, r.design_index, r.sample_index, r.uncertain_json, d.parameters_json \
-             FROM runs r JOIN design_points d ON d.study_id = r.study_id AND d.design_index = r.design_index \
-             WHERE r.study_id = ? AND r.status IN {statuses} ORDER BY r.design_index, r.sample_index"
-        ))
-        .bind(study_id)
-        .fetch_all(&self.pool)
-        .await
-        .map_err(&err)?;
-        rows.into_iter()
-            .map(|r| {
-                Ok(RunTask {
-                    id: r.get("id"),
-                    design_index: r.get("design_index"),
-                    sample_index: r.get("sample_index"),
-                    design: Assignment::from_json(r.get("parameters_json")).map_err(StudyError::Query)?,
-                    sample: Assignment::from_json(r.get("uncertain_json")).map_err(StudyError::Query)?,
-                })
-            })
-            .collect()
+        let todo = |status: &str| status == "pending" || status == "running" || (retry_failed && status == "failed");
+        Ok(self
+            .runs(study_id)
+            .await?
+            .into_iter()
+            .filter(|r| todo(&r.status))
+            .map(|r| RunTask { id: r.id, design_index: r.design_index, sample_index: r.sample_index, design: r.design, sample: r.sample })
+            .collect())
     }
 
     /// Writes a batch of worker events in one transaction.
