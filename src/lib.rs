@@ -19,6 +19,7 @@ pub mod case;
 pub mod fit;
 pub mod life;
 pub mod model;
+pub mod optim;
 pub mod report;
 pub mod sim;
 pub mod study;

@@ -10,7 +10,10 @@ use catcher::sim::{DropSystem, OdeSystem, simulate_drop};
 use super::UsageError;
 
 #[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Args {
+    #[command(subcommand)]
+    pub what: Option<BenchCommand>,
     /// Case to measure.
     #[arg(default_value = "studies/cases/ring-fixed-mu035.toml")]
     pub case: PathBuf,
@@ -25,7 +28,16 @@ pub struct Args {
     pub json: bool,
 }
 
+#[derive(clap::Subcommand, Debug)]
+pub enum BenchCommand {
+    /// The optimiser on standard test functions (Branin, Hartmann-6, ZDT1, Gramacy).
+    Optimizer(super::bench_optimizer::Args),
+}
+
 pub fn run(a: Args) -> anyhow::Result<()> {
+    if let Some(BenchCommand::Optimizer(o)) = a.what {
+        return super::bench_optimizer::run(o);
+    }
     let mut overrides: Vec<Override> = a.overrides.iter().map(|s| s.parse()).collect::<Result<_, _>>()?;
     if let Some(d) = a.duration_s {
         if !(d > 0.0) {

@@ -2,6 +2,7 @@
 
 mod bearing_stiffness;
 mod bench;
+mod bench_optimizer;
 mod calibrate;
 mod fit_oring;
 mod modes;
@@ -28,7 +29,7 @@ pub enum Command {
     Simulate(simulate::Args),
     /// Natural frequencies of the rotor on its linear supports vs spin speed.
     Modes(modes::Args),
-    /// Measure simulation speed on a case.
+    /// Measure simulation speed on a case, or the optimiser on test functions (`bench optimizer`).
     Bench(bench::Args),
     /// Run, list, show and delete studies.
     #[command(subcommand)]

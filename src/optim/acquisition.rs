@@ -1,0 +1,125 @@
+//! The acquisition function of the Bayesian optimiser and its maximisation.
+//!
+//! ln a(x) = ln EI(x) + Σ_c ln P(g_c(x) ≤ 0) + ln P(success(x)):
+//! expected improvement over the best feasible value (in log form, finite
+//! far from the incumbent), times the probability of feasibility of each
+//! constraint (Gardner et al. 2014) and, once a simulation has failed, the
+//! probability that one at x succeeds. Before any point is feasible, only
+//! the feasibility terms count: the search first looks for feasibility.
+
+use argmin::core::{CostFunction, Error, Executor};
+use argmin::solver::neldermead::NelderMead;
+use rand::Rng;
+
+use super::gp::GaussianProcess;
+use super::normal::{ln_cdf, ln_h};
+
+/// Smallest predictive standard deviation used, relative to the output scale.
+const MIN_STD: f64 = 1e-9;
+
+/// The surrogates of one proposal.
+pub struct Surrogates {
+    /// The (scalarised) objective to minimise.
+    pub objective: GaussianProcess,
+    /// One GP per constraint, feasible where g ≤ 0.
+    pub constraints: Vec<GaussianProcess>,
+    /// GP of a ±1 success label, present once a run has failed.
+    pub success: Option<GaussianProcess>,
+    /// Best feasible objective value so far (`None`: nothing feasible yet).
+    pub incumbent: Option<f64>,
+}
+
+impl Surrogates {
+    /// ln a(x).
+    pub fn ln_acquisition(&self, x: &[f64]) -> f64 {
+        let mut a = 0.0;
+        if let Some(best) = self.incumbent {
+            let p = self.objective.predict(x);
+            let s = p.std_dev().max(MIN_STD);
+            a += s.ln() + ln_h((best - p.mean) / s);
+        }
+        for g in &self.constraints {
+            let p = g.predict(x);
+            a += ln_cdf(-p.mean / p.std_dev().max(MIN_STD));
+        }
+        if let Some(g) = &self.success {
+            let p = g.predict(x);
+            a += ln_cdf(p.mean / p.std_dev().max(MIN_STD));
+        }
+        a
+    }
+}
+
+/// Maximises `f` over the unit box: random candidates plus perturbations of
+/// `anchors` (the best points so far), then Nelder–Mead from the best few.
+pub fn maximise(f: &dyn Fn(&[f64]) -> f64, d: usize, anchors: &[Vec<f64>], rng: &mut impl Rng) -> Vec<f64> {
+    let mut candidates: Vec<Vec<f64>> = (0..512 + 128 * d).map(|_| (0..d).map(|_| rng.r#gen::<f64>()).collect()).collect();
+    for a in anchors {
+        for &scale in &[0.01, 0.05, 0.15] {
+            for _ in 0..8 {
+                candidates.push(a.iter().map(|&v| (v + scale * (rng.r#gen::<f64>() * 2.0 - 1.0)).clamp(0.0, 1.0)).collect());
+            }
+        }
+    }
+    let mut scored: Vec<(f64, Vec<f64>)> = candidates.into_iter().map(|x| (f(&x), x)).collect();
+    scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut best = scored[0].clone();
+    for (_, x0) in scored.iter().take(3) {
+        let (v, x) = refine(f, x0);
+        if v > best.0 {
+            best = (v, x);
+        }
+    }
+    best.1
+}
+
+struct Negated<'a> {
+    f: &'a dyn Fn(&[f64]) -> f64,
+}
+
+fn clamp(x: &[f64]) -> Vec<f64> {
+    x.iter().map(|v| v.clamp(0.0, 1.0)).collect()
+}
+
+impl CostFunction for Negated<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
+        let v = (self.f)(&clamp(x));
+        Ok(if v.is_finite() { -v } else { f64::MAX })
+    }
+}
+
+/// Nelder–Mead (argmin) on −f from `x0`, kept in the box by clamping.
+fn refine(f: &dyn Fn(&[f64]) -> f64, x0: &[f64]) -> (f64, Vec<f64>) {
+    let start = (f(x0), x0.to_vec());
+    let d = x0.len();
+    let mut simplex = vec![x0.to_vec()];
+    for i in 0..d {
+        let mut v = x0.to_vec();
+        v[i] += if v[i] > 0.5 { -0.02 } else { 0.02 };
+        simplex.push(v);
+    }
+    let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-12) else { return start };
+    match Executor::new(Negated { f }, solver).configure(|s| s.max_iters(40 * d as u64)).run() {
+        Ok(r) => match r.state.best_param {
+            Some(x) if -r.state.best_cost > start.0 => (-r.state.best_cost, clamp(&x)),
+            _ => start,
+        },
+        Err(_) => start,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn maximiser_finds_an_interior_peak() {
+        let f = |x: &[f64]| -((x[0] - 0.3).powi(2) + (x[1] - 0.77).powi(2));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        let x = maximise(&f, 2, &[], &mut rng);
+        assert!((x[0] - 0.3).abs() < 1e-3 && (x[1] - 0.77).abs() < 1e-3, "{x:?}");
+    }
+}

@@ -1,0 +1,104 @@
+//! The optimiser on the standard test functions over several seeds: regret
+//! against the known optimum (hypervolume for two objectives), evaluations
+//! used, the best-so-far history, and the optimiser's own time per iteration.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::bayes::BayesianOptimizer;
+use super::driver::{Method, OptimizeError, Settings, optimize};
+use super::evaluation::{Evaluation, Record};
+use super::test_functions::{TestFunction, ZDT1_REFERENCE};
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchRun {
+    pub seed: u64,
+    /// Best feasible value found (for ZDT1: the hypervolume against (11, 11)); `None`: nothing feasible.
+    pub best: Option<f64>,
+    /// |best − optimum| (`None` when nothing feasible was found).
+    pub regret: Option<f64>,
+    pub evaluations: usize,
+    /// Best-so-far (or hypervolume) after each evaluation; `null` before the first feasible one.
+    pub history: Vec<Option<f64>>,
+    /// The optimiser's own wall time per iteration (the test functions cost nothing), s.
+    pub seconds_per_iteration: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchReport {
+    pub function: TestFunction,
+    pub method: Method,
+    pub dim: usize,
+    pub budget: usize,
+    pub batch: usize,
+    pub optimum: f64,
+    pub runs: Vec<BenchRun>,
+}
+
+/// Runs `method` on `function` for seeds `0..seeds`.
+pub fn bench(function: TestFunction, method: Method, seeds: u64, budget: usize, batch: usize) -> Result<BenchReport, OptimizeError> {
+    let mut runs = Vec::new();
+    for seed in 0..seeds {
+        let settings = Settings {
+            method,
+            dim: function.dim(),
+            objectives: function.objectives(),
+            budget,
+            batch,
+            initial: None,
+            seed,
+        };
+        let started = Instant::now();
+        let iterations = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
+        let counter = iterations.clone();
+        let trace = optimize(function, &settings, move |_| {
+            counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        })?;
+        let wall = started.elapsed().as_secs_f64();
+        let history: Vec<Option<f64>> = if function.objectives() == 2 {
+            trace.hypervolume_history(ZDT1_REFERENCE).into_iter().map(Some).collect()
+        } else {
+            trace.best_history()
+        };
+        let best = history.last().copied().flatten();
+        runs.push(BenchRun {
+            seed,
+            best,
+            regret: best.map(|b| (b - function.optimum()).abs()),
+            evaluations: trace.len(),
+            history,
+            seconds_per_iteration: wall / iterations.load(std::sync::atomic::Ordering::Relaxed).max(1) as f64,
+        });
+    }
+    Ok(BenchReport { function, method, dim: function.dim(), budget, batch, optimum: function.optimum(), runs })
+}
+
+/// Wall time of one Bayesian-optimisation proposal of `batch` points after
+/// `evaluations` evaluations in `dim` dimensions with one constraint: the
+/// optimiser's own cost per iteration, which the simulations must dominate.
+#[derive(Debug, Clone, Serialize)]
+pub struct IterationCost {
+    pub evaluations: usize,
+    pub dim: usize,
+    pub batch: usize,
+    pub seconds: f64,
+}
+
+pub fn iteration_cost(evaluations: usize, dim: usize, batch: usize) -> IterationCost {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let records = (0..evaluations)
+        .map(|_| {
+            let x: Vec<f64> = (0..dim).map(|_| rng.r#gen::<f64>()).collect();
+            let f = x.iter().map(|v| (3.0 * v).sin() + v * v).sum::<f64>();
+            let g = x.iter().sum::<f64>() - 0.6 * dim as f64;
+            Record { evaluation: Evaluation::new(vec![f], vec![g]), x }
+        })
+        .collect();
+    let mut bo = BayesianOptimizer::new(dim, evaluations + batch, batch, 1, 1).with_records(records);
+    let started = Instant::now();
+    let points = bo.propose(batch);
+    std::hint::black_box(points);
+    IterationCost { evaluations, dim, batch, seconds: started.elapsed().as_secs_f64() }
+}

@@ -1,0 +1,211 @@
+//! Runs one optimisation method on a unit-box problem through argmin's
+//! `Executor`, with the budget, the trace and a progress observer; the same
+//! entry point serves the test-function benchmark and the study optimiser.
+
+use std::sync::{Arc, Mutex};
+
+use argmin::core::observers::{Observe, ObserverMode};
+use argmin::core::{CostFunction, Error, Executor, KV, PopulationState, State};
+use argmin::solver::neldermead::NelderMead;
+use argmin::solver::particleswarm::ParticleSwarm;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::bayes::{BayesianOptimizer, BoxState};
+use super::budget::{BudgetExhausted, Budgeted, Penalised};
+use super::evaluation::{Evaluation, Trace};
+use super::random_search::RandomSearch;
+
+/// The optimisation methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Gaussian-process Bayesian optimisation (the default).
+    #[default]
+    Bo,
+    /// argmin's Nelder–Mead, restarted from a new random simplex when it converges.
+    NelderMead,
+    /// argmin's particle swarm.
+    Pso,
+    /// Uniform random search.
+    Random,
+}
+
+impl Method {
+    pub const NAMES: [&'static str; 4] = ["bo", "nelder-mead", "pso", "random"];
+
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "bo" => Some(Self::Bo),
+            "nelder-mead" => Some(Self::NelderMead),
+            "pso" => Some(Self::Pso),
+            "random" => Some(Self::Random),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
+    /// Whether the method handles several objectives.
+    pub fn multi_objective(self) -> bool {
+        matches!(self, Self::Bo | Self::Random)
+    }
+}
+
+/// Everything a run needs besides the problem.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    pub method: Method,
+    pub dim: usize,
+    pub objectives: usize,
+    pub budget: usize,
+    pub batch: usize,
+    /// Initial space-filling points (Bayesian optimisation); `None`: 2d + 2.
+    pub initial: Option<usize>,
+    pub seed: u64,
+}
+
+/// Reported after every iteration.
+#[derive(Debug, Clone, Serialize)]
+pub struct Progress {
+    pub iteration: u64,
+    pub evaluations: usize,
+    pub budget: usize,
+    /// Best feasible first objective.
+    pub best: Option<f64>,
+    /// Feasible evaluations so far.
+    pub feasible: usize,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum OptimizeError {
+    #[error("{method} optimises one objective; this problem has {objectives} (use bo or random)")]
+    TooManyObjectives { method: &'static str, objectives: usize },
+    #[error("the problem has no variables to optimise")]
+    NoVariables,
+    #[error("budget must be at least 1")]
+    NoBudget,
+    #[error("{0}")]
+    Problem(String),
+}
+
+type Callback = Arc<Mutex<dyn FnMut(&Progress) + Send>>;
+
+struct Reporter {
+    trace: Arc<Mutex<Trace>>,
+    budget: usize,
+    callback: Callback,
+}
+
+impl Reporter {
+    fn report(&self, iteration: u64) {
+        let Ok(trace) = self.trace.lock() else { return };
+        let p = Progress {
+            iteration,
+            evaluations: trace.len(),
+            budget: self.budget,
+            best: trace.best_history().last().copied().flatten(),
+            feasible: trace.0.iter().filter(|r| r.evaluation.feasible()).count(),
+        };
+        drop(trace);
+        if let Ok(mut f) = self.callback.lock() {
+            f(&p);
+        }
+    }
+}
+
+impl<I: State> Observe<I> for Reporter {
+    fn observe_iter(&mut self, state: &I, _kv: &KV) -> Result<(), Error> {
+        self.report(state.get_iter());
+        Ok(())
+    }
+}
+
+/// Runs `settings.method` on `problem` until the budget is spent (or a
+/// method without restarts stops), and returns every evaluation in order.
+pub fn optimize<P>(problem: P, settings: &Settings, progress: impl FnMut(&Progress) + Send + 'static) -> Result<Trace, OptimizeError>
+where
+    P: CostFunction<Param = Vec<f64>, Output = Evaluation>,
+{
+    if settings.dim == 0 {
+        return Err(OptimizeError::NoVariables);
+    }
+    if settings.budget == 0 {
+        return Err(OptimizeError::NoBudget);
+    }
+    if settings.objectives > 1 && !settings.method.multi_objective() {
+        return Err(OptimizeError::TooManyObjectives { method: settings.method.name(), objectives: settings.objectives });
+    }
+    let trace = Arc::new(Mutex::new(Trace::default()));
+    let callback: Callback = Arc::new(Mutex::new(progress));
+    let reporter = || Reporter { trace: trace.clone(), budget: settings.budget, callback: callback.clone() };
+    let problem = Budgeted::new(problem, settings.budget, trace.clone());
+    let (d, budget, batch, seed) = (settings.dim, settings.budget, settings.batch.max(1), settings.seed);
+    let outcome: Result<(), Error> = match settings.method {
+        Method::Bo => {
+            let initial = settings.initial.unwrap_or(BayesianOptimizer::default_initial(d));
+            let solver = BayesianOptimizer::new(d, budget, batch, initial, seed);
+            Executor::new(problem, solver).add_observer(reporter(), ObserverMode::Always).run().map(|_| ())
+        }
+        Method::Random => {
+            let solver = RandomSearch::new(d, budget, batch, seed);
+            Executor::new(problem, solver).add_observer(reporter(), ObserverMode::Always).run().map(|_| ())
+        }
+        Method::Pso => {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            rng.set_stream(1);
+            let solver: ParticleSwarm<Vec<f64>, f64, ChaCha8Rng> =
+                ParticleSwarm::new((vec![0.0; d], vec![1.0; d]), (5 * d).clamp(batch.max(8), 40)).with_rng_generator(rng);
+            Executor::new(Penalised(&problem), solver)
+                .configure(|s: PopulationState<_, f64>| s.max_iters(u64::MAX))
+                .add_observer(reporter(), ObserverMode::Always)
+                .run()
+                .map(|_| ())
+        }
+        Method::NelderMead => nelder_mead_with_restarts(&problem, d, seed, &trace, reporter),
+    };
+    match outcome {
+        Ok(()) => {}
+        Err(e) if e.downcast_ref::<BudgetExhausted>().is_some() => {}
+        Err(e) => return Err(OptimizeError::Problem(e.to_string())),
+    }
+    let t = trace.lock().map_err(|_| OptimizeError::Problem("trace lock poisoned".into()))?.clone();
+    Ok(t)
+}
+
+/// Nelder–Mead from random simplices (edge 0.2 of the box) until the budget is spent.
+fn nelder_mead_with_restarts<P>(
+    problem: &Budgeted<P>,
+    d: usize,
+    seed: u64,
+    trace: &Arc<Mutex<Trace>>,
+    reporter: impl Fn() -> Reporter,
+) -> Result<(), Error>
+where
+    P: CostFunction<Param = Vec<f64>, Output = Evaluation>,
+{
+    for restart in 0u64.. {
+        let before = trace.lock().map_err(|_| Error::msg("trace lock poisoned"))?.len();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(restart);
+        let centre: Vec<f64> = (0..d).map(|_| rng.gen_range(0.2..0.8)).collect();
+        let mut simplex = vec![centre.clone()];
+        for i in 0..d {
+            let mut v = centre.clone();
+            v[i] += if v[i] > 0.5 { -0.2 } else { 0.2 };
+            simplex.push(v);
+        }
+        let solver = NelderMead::new(simplex).with_sd_tolerance(1e-6)?;
+        Executor::new(Penalised(problem), solver)
+            .configure(|s: BoxState| s.max_iters(u64::MAX))
+            .add_observer(reporter(), ObserverMode::Always)
+            .run()?;
+        if trace.lock().map_err(|_| Error::msg("trace lock poisoned"))?.len() == before {
+            break;
+        }
+    }
+    Ok(())
+}
