@@ -6,6 +6,7 @@ mod bench_optimizer;
 mod calibrate;
 mod fit_oring;
 mod modes;
+mod optimize;
 mod rainflow;
 mod simulate;
 mod study;

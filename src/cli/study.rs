@@ -42,6 +42,9 @@ pub enum StudyCommand {
         #[arg(long)]
         quiet: bool,
     },
+    /// Let an optimiser choose the design points (the study's [optimizer] section):
+    /// `--budget` design evaluations in batches of `--batch`, stored and resumable.
+    Optimize(super::optimize::Args),
     /// List the studies in the database.
     List {
         #[command(flatten)]
@@ -67,15 +70,15 @@ pub enum StudyCommand {
 }
 
 /// The study's stored spec, designs and runs.
-struct Loaded {
+pub(super) struct Loaded {
     row: StudyRow,
-    spec: StudySpec,
+    pub(super) spec: StudySpec,
     runs: Vec<RunRow>,
-    designs: Vec<DesignResult>,
+    pub(super) designs: Vec<DesignResult>,
     senses: Senses,
 }
 
-fn load(db: &PathBuf, name: &str) -> anyhow::Result<Loaded> {
+pub(super) fn load(db: &PathBuf, name: &str) -> anyhow::Result<Loaded> {
     let (row, runs) = blocking(async {
         let store = Store::open_existing(db).await?;
         let row = store.study(name).await?;
@@ -112,7 +115,7 @@ fn best_first(l: &Loaded) -> Vec<&DesignResult> {
     d
 }
 
-fn print_designs(l: &Loaded, top: usize) {
+pub(super) fn print_designs(l: &Loaded, top: usize) {
     let params: Vec<String> = l.designs.first().map_or(vec![], |d| d.parameters.0.iter().map(|p| p.0.clone()).collect());
     let mut shown: Vec<Metric> = l.spec.goals().unwrap_or_default().iter().map(|g| g.metric).collect();
     for c in l.spec.limits().unwrap_or_default() {
@@ -187,6 +190,7 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
             }
             Ok(())
         }
+        StudyCommand::Optimize(a) => super::optimize::run(a),
         StudyCommand::List { db } => {
             if !db.db.exists() {
                 println!("no studies ({} does not exist)", db.db.display());

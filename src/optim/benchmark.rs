@@ -38,8 +38,13 @@ pub struct BenchReport {
 
 /// Runs `method` on `function` for seeds `0..seeds`.
 pub fn bench(function: TestFunction, method: Method, seeds: u64, budget: usize, batch: usize) -> Result<BenchReport, OptimizeError> {
-    let mut runs = Vec::new();
-    for seed in 0..seeds {
+    let runs = (0..seeds).map(|seed| bench_seed(function, method, seed, budget, batch)).collect::<Result<_, _>>()?;
+    Ok(BenchReport { function, method, dim: function.dim(), budget, batch, optimum: function.optimum(), runs })
+}
+
+/// One seed of [`bench`].
+pub fn bench_seed(function: TestFunction, method: Method, seed: u64, budget: usize, batch: usize) -> Result<BenchRun, OptimizeError> {
+    {
         let settings = Settings {
             method,
             dim: function.dim(),
@@ -48,6 +53,7 @@ pub fn bench(function: TestFunction, method: Method, seeds: u64, budget: usize, 
             batch,
             initial: None,
             seed,
+            reference: (function.objectives() == 2).then_some(ZDT1_REFERENCE),
         };
         let started = Instant::now();
         let iterations = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
@@ -62,16 +68,15 @@ pub fn bench(function: TestFunction, method: Method, seeds: u64, budget: usize, 
             trace.best_history()
         };
         let best = history.last().copied().flatten();
-        runs.push(BenchRun {
+        Ok(BenchRun {
             seed,
             best,
             regret: best.map(|b| (b - function.optimum()).abs()),
             evaluations: trace.len(),
             history,
             seconds_per_iteration: wall / iterations.load(std::sync::atomic::Ordering::Relaxed).max(1) as f64,
-        });
+        })
     }
-    Ok(BenchReport { function, method, dim: function.dim(), budget, batch, optimum: function.optimum(), runs })
 }
 
 /// Wall time of one Bayesian-optimisation proposal of `batch` points after

@@ -66,6 +66,8 @@ pub struct Settings {
     /// Initial space-filling points (Bayesian optimisation); `None`: 2d + 2.
     pub initial: Option<usize>,
     pub seed: u64,
+    /// Hypervolume reference point (two objectives), reported with the progress.
+    pub reference: Option<[f64; 2]>,
 }
 
 /// Reported after every iteration.
@@ -78,6 +80,8 @@ pub struct Progress {
     pub best: Option<f64>,
     /// Feasible evaluations so far.
     pub feasible: usize,
+    /// Hypervolume of the feasible points (two objectives with a reference point).
+    pub hypervolume: Option<f64>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -97,6 +101,7 @@ type Callback = Arc<Mutex<dyn FnMut(&Progress) + Send>>;
 struct Reporter {
     trace: Arc<Mutex<Trace>>,
     budget: usize,
+    reference: Option<[f64; 2]>,
     callback: Callback,
 }
 
@@ -109,6 +114,7 @@ impl Reporter {
             budget: self.budget,
             best: trace.best_history().last().copied().flatten(),
             feasible: trace.0.iter().filter(|r| r.evaluation.feasible()).count(),
+            hypervolume: self.reference.map(|r| trace.hypervolume(r)),
         };
         drop(trace);
         if let Ok(mut f) = self.callback.lock() {
@@ -141,7 +147,7 @@ where
     }
     let trace = Arc::new(Mutex::new(Trace::default()));
     let callback: Callback = Arc::new(Mutex::new(progress));
-    let reporter = || Reporter { trace: trace.clone(), budget: settings.budget, callback: callback.clone() };
+    let reporter = || Reporter { trace: trace.clone(), budget: settings.budget, reference: settings.reference, callback: callback.clone() };
     let problem = Budgeted::new(problem, settings.budget, trace.clone());
     let (d, budget, batch, seed) = (settings.dim, settings.budget, settings.batch.max(1), settings.seed);
     let outcome: Result<(), Error> = match settings.method {
@@ -165,7 +171,7 @@ where
                 .run()
                 .map(|_| ())
         }
-        Method::NelderMead => nelder_mead_with_restarts(&problem, d, seed, &trace, reporter),
+        Method::NelderMead => nelder_mead_with_restarts(&problem, d, seed, &trace, budget, reporter),
     };
     match outcome {
         Ok(()) => {}
@@ -176,12 +182,14 @@ where
     Ok(t)
 }
 
-/// Nelder–Mead from random simplices (edge 0.2 of the box) until the budget is spent.
+/// Nelder–Mead from random simplices (edge 0.2 of the box) until the budget is spent
+/// (or too little of it is left for a new simplex).
 fn nelder_mead_with_restarts<P>(
     problem: &Budgeted<P>,
     d: usize,
     seed: u64,
     trace: &Arc<Mutex<Trace>>,
+    budget: usize,
     reporter: impl Fn() -> Reporter,
 ) -> Result<(), Error>
 where
@@ -189,6 +197,11 @@ where
 {
     for restart in 0u64.. {
         let before = trace.lock().map_err(|_| Error::msg("trace lock poisoned"))?.len();
+        // argmin's Nelder–Mead evaluates its whole simplex in `init` and cannot
+        // stop part-way through it: restart only while a simplex fits the budget.
+        if budget < before + d + 1 {
+            break;
+        }
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(restart);
         let centre: Vec<f64> = (0..d).map(|_| rng.gen_range(0.2..0.8)).collect();

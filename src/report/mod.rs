@@ -1,10 +1,12 @@
 //! Plots and exports drawn from results. Nothing here computes physics.
 
+mod convergence_plot;
 mod drop_plots;
 mod history_csv;
 mod png;
 mod study_plots;
 
+pub use convergence_plot::{Series, write_convergence_plot};
 pub use drop_plots::{write_damage_plots, write_drop_plots};
 pub use history_csv::write_history_csv;
 pub use png::svg_to_png;

@@ -1,7 +1,7 @@
 //! Expands a study into design points and, for each, the uncertain samples:
 //! the runs a study consists of.
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -63,24 +63,21 @@ fn cartesian(vars: &[Variable], kind: &str) -> Result<Vec<Assignment>, StudyErro
 /// stratum, strata paired by independent random permutations.
 fn latin_hypercube(vars: &[Variable], n: usize, seed: u64) -> Vec<Assignment> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let columns: Vec<Vec<f64>> = vars
-        .iter()
-        .map(|v| {
-            let (lo, hi) = (v.min.unwrap_or(0.0), v.max.unwrap_or(1.0));
-            let mut strata: Vec<usize> = (0..n).collect();
-            for i in (1..n).rev() {
-                strata.swap(i, rng.gen_range(0..=i));
-            }
-            strata
-                .into_iter()
-                .map(|k| {
-                    let s = (k as f64 + rng.r#gen::<f64>()) / n as f64;
-                    if v.log { lo * (hi / lo).powf(s) } else { lo + s * (hi - lo) }
-                })
-                .collect()
-        })
-        .collect();
-    (0..n).map(|i| Assignment(vars.iter().zip(&columns).map(|(v, c)| (v.path.clone(), c[i])).collect())).collect()
+    crate::optim::space_filling::latin_hypercube(n, vars.len(), &mut rng).iter().map(|u| from_unit_box(vars, u)).collect()
+}
+
+/// The design point at `u` in the unit box: each variable's `[min, max]`,
+/// linear or logarithmic.
+pub fn from_unit_box(vars: &[Variable], u: &[f64]) -> Assignment {
+    Assignment(
+        vars.iter()
+            .zip(u)
+            .map(|(v, &s)| {
+                let (lo, hi) = (v.min.unwrap_or(0.0), v.max.unwrap_or(1.0));
+                (v.path.clone(), if v.log { lo * (hi / lo).powf(s) } else { lo + s * (hi - lo) })
+            })
+            .collect(),
+    )
 }
 
 /// Design points and uncertain samples of a study.

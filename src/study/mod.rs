@@ -10,6 +10,7 @@ mod error;
 pub mod expand;
 pub mod map;
 pub mod metrics;
+pub mod optimizer;
 pub mod pareto;
 pub mod runner;
 pub mod spec;

@@ -146,18 +146,46 @@ pub fn run_study(study: &LoadedStudy, options: &RunOptions, progress: Progress) 
 
 async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress<'_>) -> Result<RunReport, StudyError> {
     let started = Instant::now();
+    if study.spec.optimizer.is_some() {
+        return Err(StudyError::invalid(
+            "optimizer",
+            format!("study '{}' has an [optimizer] section: run it with `catcher study optimize`", study.spec.study.name),
+        ));
+    }
     let store = Store::open(&options.db).await?;
     let name = &study.spec.study.name;
     let id = store.register(name, &study.spec_text, &study.hash(), &study.base_case_text, &study.plan).await?;
     let tasks = store.pending(id, options.retry_failed).await?;
     let total = study.plan.n_runs();
     let todo = tasks.len();
-    progress(0, todo);
+    let (finished, failed) = execute(&store, study, tasks, options.jobs, progress).await?;
+    let complete = store.finish_if_complete(id).await?;
+    Ok(RunReport {
+        study: name.clone(),
+        total_runs: total,
+        already_done: total - todo,
+        simulated: finished,
+        failed,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        complete,
+    })
+}
 
+/// Simulates `tasks` on `jobs` rayon workers (0: all cores) while one writer
+/// commits their results in batches. Returns (runs finished, runs failed).
+pub(crate) async fn execute(
+    store: &Store,
+    study: &LoadedStudy,
+    tasks: Vec<RunTask>,
+    jobs: usize,
+    progress: Progress<'_>,
+) -> Result<(usize, usize), StudyError> {
+    let todo = tasks.len();
+    progress(0, todo);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.jobs)
+        .num_threads(jobs)
         .build()
-        .map_err(|e| StudyError::Query(format!("cannot start {} worker threads: {e}", options.jobs)))?;
+        .map_err(|e| StudyError::Query(format!("cannot start {jobs} worker threads: {e}")))?;
     let (tx, mut rx) = mpsc::unbounded_channel::<RunEvent>();
     let worker = {
         let study = study.clone();
@@ -200,14 +228,5 @@ async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress
         }
     }
     worker.join().map_err(|_| StudyError::Query("a worker thread panicked".into()))?;
-    let complete = store.finish_if_complete(id).await?;
-    Ok(RunReport {
-        study: name.clone(),
-        total_runs: total,
-        already_done: total - todo,
-        simulated: finished,
-        failed,
-        wall_time_s: started.elapsed().as_secs_f64(),
-        complete,
-    })
+    Ok((finished, failed))
 }

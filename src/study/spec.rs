@@ -27,6 +27,42 @@ pub struct StudySpec {
     pub objective: Vec<Objective>,
     #[serde(default)]
     pub constraint: Vec<Constraint>,
+    /// Present for studies run by `catcher study optimize` instead of a DOE.
+    pub optimizer: Option<OptimizerSpec>,
+}
+
+/// `[optimizer]`: how `catcher study optimize` searches the design variables'
+/// `[min, max]` boxes. Objectives, constraints, uncertain parameters and the
+/// robust aggregate are the study's own sections, so `pareto` and `map`
+/// judge optimised designs exactly as the optimiser did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizerSpec {
+    /// `bo` (default), `nelder-mead`, `pso` or `random`.
+    #[serde(default = "default_method")]
+    pub method: String,
+    /// Design evaluations (each one design point with all its uncertain runs); `--budget` overrides.
+    pub budget: Option<usize>,
+    /// Designs proposed per iteration; `--batch` overrides. Default: enough to keep every core busy.
+    pub batch: Option<usize>,
+    /// Random seed; `--seed` overrides.
+    #[serde(default)]
+    pub seed: u64,
+    /// Initial space-filling designs (Bayesian optimisation); default 2d + 2.
+    pub initial: Option<usize>,
+    /// Hypervolume reference point, one value per objective in the metric's
+    /// units; default: the bound of the constraint on that metric.
+    pub reference: Option<Vec<f64>>,
+}
+
+fn default_method() -> String {
+    "bo".into()
+}
+
+impl Default for OptimizerSpec {
+    fn default() -> Self {
+        Self { method: default_method(), budget: None, batch: None, seed: 0, initial: None, reference: None }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -236,6 +272,48 @@ impl StudySpec {
         }
         self.goals()?;
         self.limits()?;
+        if let Some(o) = &self.optimizer {
+            self.validate_optimizer(o)?;
+        }
+        Ok(())
+    }
+
+    /// Checks a study for `catcher study optimize` with optimizer settings `o`.
+    pub fn validate_optimizer(&self, o: &OptimizerSpec) -> Result<(), StudyError> {
+        if crate::optim::Method::parse(&o.method).is_none() {
+            return Err(StudyError::invalid(
+                "optimizer.method",
+                format!("unknown method '{}', expected one of {}", o.method, crate::optim::Method::NAMES.join(", ")),
+            ));
+        }
+        for (field, v) in [("optimizer.budget", o.budget), ("optimizer.batch", o.batch), ("optimizer.initial", o.initial)] {
+            if v == Some(0) {
+                return Err(StudyError::invalid(field, "must be ≥ 1"));
+            }
+        }
+        if self.design.is_empty() {
+            return Err(StudyError::invalid("design", "an optimised study needs at least one [[design]] variable with min and max"));
+        }
+        for (i, v) in self.design.iter().enumerate() {
+            if v.min.is_none() || v.max.is_none() || v.values.is_some() {
+                return Err(StudyError::invalid(
+                    format!("design[{i}] '{}'", v.path),
+                    "the optimiser searches a range: give `min` and `max` (not `values`)",
+                ));
+            }
+            v.levels_checked(&format!("design[{i}]"), true)?;
+        }
+        if self.objective.is_empty() || self.objective.len() > 2 {
+            return Err(StudyError::invalid("objective", format!("the optimiser takes one or two objectives, got {}", self.objective.len())));
+        }
+        if let Some(r) = &o.reference {
+            if r.len() != self.objective.len() || r.iter().any(|v| !v.is_finite()) {
+                return Err(StudyError::invalid(
+                    "optimizer.reference",
+                    format!("needs one finite value per objective ({}), got {r:?}", self.objective.len()),
+                ));
+            }
+        }
         Ok(())
     }
 }

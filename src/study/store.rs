@@ -171,7 +171,7 @@ impl Store {
                     return Err(StudyError::invalid(
                         "study.name",
                         format!(
-                            "a study named '{name}' with a different spec or base case is already in {}; \
+                            "a study named '{name}' with a different spec, base case or optimizer settings is already in {}; \
                              rename the study or delete it with `catcher study delete {name}`",
                             self.path.display()
                         ),
@@ -217,6 +217,43 @@ impl Store {
         }
         tx.commit().await.map_err(&err)?;
         Ok(id)
+    }
+
+    /// Adds design points `first_index, first_index + 1, …` with one pending
+    /// run per uncertain sample, in one transaction (the optimiser's batches).
+    pub async fn append_designs(
+        &self,
+        study_id: i64,
+        first_index: usize,
+        designs: &[Assignment],
+        samples: &[Assignment],
+    ) -> Result<(), StudyError> {
+        let err = self.err();
+        let mut tx = self.pool.begin().await.map_err(&err)?;
+        for (k, design) in designs.iter().enumerate() {
+            let d = (first_index + k) as i64;
+            sqlx::query("INSERT INTO design_points (study_id, design_index, parameters_json) VALUES (?, ?, ?)")
+                .bind(study_id)
+                .bind(d)
+                .bind(design.to_json())
+                .execute(&mut *tx)
+                .await
+                .map_err(&err)?;
+            for (s, sample) in samples.iter().enumerate() {
+                sqlx::query(
+                    "INSERT INTO runs (study_id, design_index, sample_index, uncertain_json, status) VALUES (?, ?, ?, ?, 'pending')",
+                )
+                .bind(study_id)
+                .bind(d)
+                .bind(s as i64)
+                .bind(sample.to_json())
+                .execute(&mut *tx)
+                .await
+                .map_err(&err)?;
+            }
+        }
+        tx.commit().await.map_err(&err)?;
+        Ok(())
     }
 
     /// Runs left to do: pending ones, those that were running when a previous

@@ -1,0 +1,108 @@
+//! `catcher study optimize STUDY.toml --budget N [--batch B] [--seed S]`.
+
+use std::path::PathBuf;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use catcher::report::{Series, write_convergence_plot};
+use catcher::study::metrics::Metric;
+use catcher::study::optimizer::{OptimizeEvent, OptimizeOptions, optimize_study};
+use catcher::study::pareto::front;
+use catcher::study::runner::LoadedStudy;
+
+use super::study::{DbArg, load, print_designs};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Study file (TOML) with design variables as `min`/`max` ranges.
+    pub study: PathBuf,
+    #[command(flatten)]
+    pub db: DbArg,
+    /// Design evaluations in all (a rerun with a larger budget continues).
+    #[arg(long)]
+    pub budget: Option<usize>,
+    /// Designs per iteration (default: enough for every core).
+    #[arg(long)]
+    pub batch: Option<usize>,
+    /// Random seed (default: the study file's, else 0).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Directory for the convergence plot and report.json.
+    #[arg(long, default_value = "optimize")]
+    pub out: PathBuf,
+    /// No progress bar or per-iteration lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let study = LoadedStudy::read(&a.study)?;
+    let name = study.spec.study.name.clone();
+    let options = OptimizeOptions { db: a.db.db.clone(), jobs: a.jobs, budget: a.budget, batch: a.batch, seed: a.seed };
+    let (_, resolved) = catcher::study::optimizer::resolve(&study, &options)?;
+    let goal = study.spec.goals()?[0];
+    println!(
+        "optimising {name}: {} over {} design variable(s), budget {} designs × {} runs, batch {}, seed {}",
+        resolved.method,
+        study.spec.design.len(),
+        resolved.budget,
+        study.plan.samples.len(),
+        resolved.batch,
+        resolved.seed
+    );
+    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
+    bar.set_style(ProgressStyle::with_template("  batch [{bar:30}] {pos}/{len} runs {elapsed}").expect("valid template").progress_chars("=> "));
+    let quiet = a.quiet;
+    let unit = goal.metric.column();
+    let mut on_event = |e: OptimizeEvent| match e {
+        OptimizeEvent::Runs(done, todo) => {
+            bar.set_length(todo as u64);
+            bar.set_position(done as u64);
+        }
+        OptimizeEvent::Iteration(r) => {
+            if !quiet {
+                let best = r.best.map_or("none feasible yet".to_string(), |b| format!("best feasible {unit} {b:.4}"));
+                let hv = r.hypervolume.map_or(String::new(), |h| format!(", hypervolume {h:.4}"));
+                let line = format!("  iteration {:>3}: {}/{} evaluations, {} feasible, {best}{hv}", r.iteration, r.evaluations, r.budget, r.feasible);
+                if bar.is_hidden() { println!("{line}") } else { bar.println(line) }
+            }
+        }
+    };
+    let report = optimize_study(&study, &options, &mut on_event)?;
+    bar.finish_and_clear();
+    println!(
+        "{}: {} evaluations ({} from the store, {} runs simulated now, {} failed) in {:.1} s",
+        report.study, report.evaluations, report.reused, report.simulated_runs, report.failed_evaluations, report.wall_time_s
+    );
+    let l = load(&a.db.db, &name)?;
+    println!("  best designs:");
+    print_designs(&l, 5);
+    let goals = l.spec.goals()?;
+    if goals.len() == 2 {
+        let entries = front(&l.designs, (goals[0].metric, goals[0].sense), (goals[1].metric, goals[1].sense));
+        println!("  Pareto front ({} vs {}): {} designs; `catcher pareto {name}` lists them", goals[0].metric.column(), goals[1].metric.column(), entries.iter().filter(|e| e.on_front).count());
+    }
+    std::fs::create_dir_all(&a.out)?;
+    std::fs::write(a.out.join("report.json"), serde_json::to_string_pretty(&report)?)?;
+    let plotted = match &report.hypervolume_history {
+        Some(hv) => {
+            let v: Vec<Option<f64>> = hv.iter().map(|h| Some(*h)).collect();
+            write_convergence_plot(&a.out, &format!("{name}: hypervolume"), "hypervolume (log10 life × objective 2)", &[Series { name: resolved.method, values: &v }], false)
+        }
+        None => write_convergence_plot(
+            &a.out,
+            &format!("{name}: best feasible {}", report.first_objective),
+            &report.first_objective,
+            &[Series { name: resolved.method, values: &report.best_history }],
+            goal.metric == Metric::LifeDrops,
+        ),
+    };
+    match plotted {
+        Ok(files) => println!("  convergence plot: {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")),
+        Err(e) => println!("  no convergence plot: {e}"),
+    }
+    Ok(())
+}

@@ -1,0 +1,128 @@
+//! The optimiser on standard test functions with known optima (issue #6):
+//! Branin, Hartmann-6, ZDT1 (two objectives), Gramacy's constrained problem;
+//! random search with the same budget as the baseline; failures; determinism.
+
+use argmin::core::{CostFunction, Error};
+use rayon::prelude::*;
+
+use catcher::optim::benchmark::{BenchReport, bench, bench_seed};
+use catcher::optim::test_functions::ZDT1_REFERENCE;
+use catcher::optim::{Evaluation, Method, Settings, TestFunction, optimize};
+
+fn regrets(r: &BenchReport) -> Vec<f64> {
+    r.runs.iter().map(|run| run.regret.unwrap_or(f64::INFINITY)).collect()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// One seed per rayon task: the seeds are independent.
+fn bench_parallel(f: TestFunction, m: Method, seeds: u64, budget: usize) -> BenchReport {
+    let mut report = bench(f, m, 0, budget, 1).unwrap();
+    report.runs = (0..seeds).into_par_iter().map(|s| bench_seed(f, m, s, budget, 1).unwrap()).collect();
+    report
+}
+
+#[test]
+fn branin_regret_below_0_01_in_50_evaluations_for_8_of_10_seeds_and_random_search_is_clearly_worse() {
+    let bo = bench_parallel(TestFunction::Branin, Method::Bo, 10, 50);
+    let hits = regrets(&bo).iter().filter(|r| **r < 0.01).count();
+    assert!(hits >= 8, "regrets {:?}", regrets(&bo));
+    let random = bench_parallel(TestFunction::Branin, Method::Random, 10, 50);
+    let random_hits = regrets(&random).iter().filter(|r| **r < 0.01).count();
+    assert!(random_hits <= 2, "random search reached 0.01 in {random_hits} seeds");
+    assert!(median(regrets(&random)) > 10.0 * median(regrets(&bo)), "bo {:?} random {:?}", regrets(&bo), regrets(&random));
+    for run in &bo.runs {
+        assert_eq!(run.evaluations, 50);
+        assert_eq!(run.history.len(), 50);
+        let h: Vec<f64> = run.history.iter().flatten().copied().collect();
+        assert!(h.windows(2).all(|w| w[1] <= w[0]), "best-so-far never rises");
+    }
+}
+
+#[test]
+fn hartmann6_regret_below_0_5_in_100_evaluations_for_most_seeds() {
+    let bo = bench_parallel(TestFunction::Hartmann6, Method::Bo, 5, 100);
+    let hits = regrets(&bo).iter().filter(|r| **r < 0.5).count();
+    assert!(hits >= 3, "regrets {:?}", regrets(&bo));
+    let random = bench_parallel(TestFunction::Hartmann6, Method::Random, 5, 100);
+    assert!(median(regrets(&random)) > 0.5 && median(regrets(&random)) > 5.0 * median(regrets(&bo)), "bo {:?} random {:?}", regrets(&bo), regrets(&random));
+}
+
+#[test]
+fn zdt1_hypervolume_within_5_percent_of_the_true_fronts_in_100_evaluations() {
+    let hv_star = TestFunction::Zdt1.optimum();
+    let bo = bench_parallel(TestFunction::Zdt1, Method::Bo, 3, 100);
+    for run in &bo.runs {
+        let hv = run.best.unwrap();
+        assert!(hv >= 0.95 * hv_star && hv <= hv_star + 1e-9, "seed {}: hypervolume {hv} vs {hv_star}", run.seed);
+    }
+    let random = bench_parallel(TestFunction::Zdt1, Method::Random, 3, 100);
+    assert!(median(regrets(&random)) > 3.0 * median(regrets(&bo)), "bo {:?} random {:?}", regrets(&bo), regrets(&random));
+    assert_eq!(ZDT1_REFERENCE, [11.0, 11.0]);
+}
+
+#[test]
+fn constrained_problem_ends_feasible_near_its_optimum() {
+    let bo = bench_parallel(TestFunction::GramacyConstrained, Method::Bo, 5, 40);
+    for run in &bo.runs {
+        let best = run.best.expect("a feasible point was found");
+        let e = TestFunction::GramacyConstrained;
+        assert!(best >= e.optimum() - 1e-3, "below the constrained optimum means infeasible: {best}");
+    }
+    // Nearly every seed gets close to the constrained optimum 0.5998.
+    assert!(regrets(&bo).iter().filter(|r| **r < 0.05).count() >= 4, "{:?}", regrets(&bo));
+}
+
+#[test]
+fn argmin_nelder_mead_and_particle_swarm_run_through_the_same_driver() {
+    let nm = bench_parallel(TestFunction::Branin, Method::NelderMead, 4, 60);
+    assert!(median(regrets(&nm)) < 0.01, "{:?}", regrets(&nm));
+    let pso = bench_parallel(TestFunction::Branin, Method::Pso, 2, 60);
+    for run in &pso.runs {
+        assert_eq!(run.evaluations, 60);
+        assert!(run.best.is_some());
+    }
+    let e = catcher::optim::optimize(TestFunction::Zdt1, &Settings { method: Method::NelderMead, dim: 6, objectives: 2, budget: 5, batch: 1, initial: None, seed: 0, reference: None }, |_| {});
+    assert!(e.unwrap_err().to_string().contains("one objective"));
+}
+
+/// Branin whose simulation "diverges" (fails) on the right third of the box.
+struct FailingBranin;
+impl CostFunction for FailingBranin {
+    type Param = Vec<f64>;
+    type Output = Evaluation;
+    fn cost(&self, u: &Vec<f64>) -> Result<Evaluation, Error> {
+        Ok(if u[0] > 0.67 { Evaluation::failure() } else { TestFunction::Branin.evaluate(u) })
+    }
+}
+
+#[test]
+fn failed_evaluations_are_infeasible_and_never_stop_the_search() {
+    let settings = Settings { method: Method::Bo, dim: 2, objectives: 1, budget: 30, batch: 2, initial: None, seed: 4, reference: None };
+    let trace = optimize(FailingBranin, &settings, |_| {}).unwrap();
+    assert_eq!(trace.len(), 30);
+    let failed = trace.0.iter().filter(|r| r.evaluation.failed).count();
+    assert!(failed >= 1, "the initial design samples the failing region");
+    let best = trace.best().unwrap();
+    assert!(best.x[0] <= 0.67);
+    // Two Branin minima lie outside the failing region: one of them is found.
+    assert!(best.evaluation.objectives[0] < 0.397887 + 0.05, "{:?}", best);
+    // Failures steer the search away: later proposals fail less than the initial design.
+    let late = trace.0[15..].iter().filter(|r| r.evaluation.failed).count();
+    assert!(late <= 3, "{late} failures in the last 15");
+}
+
+#[test]
+fn same_seed_same_points_and_a_shorter_budget_is_a_prefix() {
+    let run = |budget: usize, seed: u64| {
+        let s = Settings { method: Method::Bo, dim: 2, objectives: 1, budget, batch: 3, initial: Some(6), seed, reference: None };
+        optimize(TestFunction::Branin, &s, |_| {}).unwrap()
+    };
+    let (a, b, long) = (run(15, 1), run(15, 1), run(24, 1));
+    assert_eq!(a, b);
+    assert_eq!(&long.0[..15], &a.0[..], "resuming with a larger budget continues the same sequence");
+    assert_ne!(run(15, 2).0[..6], a.0[..6], "another seed, another initial design");
+}
