@@ -3,10 +3,12 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use catcher::study::metrics::Metric;
 use catcher::study::store::{RunRow, Store, blocking};
+
+mod common;
 
 fn catcher() -> Command {
     Command::new(env!("CARGO_BIN_EXE_catcher"))
@@ -127,24 +129,7 @@ fn a_killed_study_resumes_with_every_run_once_and_the_same_results() {
         .spawn()
         .unwrap();
     // Kill (SIGKILL) once some, but not all, runs are committed.
-    let started = Instant::now();
-    loop {
-        std::thread::sleep(Duration::from_millis(50));
-        let done = if killed_db.exists() {
-            blocking(async {
-                let Ok(store) = Store::open_existing(&killed_db).await else { return 0 };
-                let Ok(s) = store.study("resume").await else { return 0 };
-                s.done
-            })
-        } else {
-            0
-        };
-        if done >= 3 {
-            break;
-        }
-        assert!(child.try_wait().unwrap().is_none(), "the study finished before it could be killed");
-        assert!(started.elapsed() < Duration::from_secs(120));
-    }
+    common::wait_for_done_runs(&mut child, &killed_db, "resume", 3);
     child.kill().unwrap();
     child.wait().unwrap();
     let partial = runs(&killed_db, "resume");

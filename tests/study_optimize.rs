@@ -3,11 +3,12 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
 
 use catcher::study::aggregate::{Senses, designs};
 use catcher::study::spec::StudySpec;
 use catcher::study::store::{Store, blocking};
+
+mod common;
 
 fn catcher() -> Command {
     Command::new(env!("CARGO_BIN_EXE_catcher"))
@@ -112,23 +113,7 @@ fn a_killed_optimisation_resumes_with_the_points_of_an_uninterrupted_run() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let started = Instant::now();
-    loop {
-        std::thread::sleep(Duration::from_millis(20));
-        let done = if killed.exists() {
-            blocking(async {
-                let Ok(store) = Store::open_existing(&killed).await else { return 0 };
-                store.study("kill").await.map_or(0, |s| s.done)
-            })
-        } else {
-            0
-        };
-        if done >= 6 {
-            break;
-        }
-        assert!(child.try_wait().unwrap().is_none(), "the optimisation finished before it could be killed");
-        assert!(started.elapsed() < Duration::from_secs(120));
-    }
+    common::wait_for_done_runs(&mut child, &killed, "kill", 6);
     child.kill().unwrap();
     child.wait().unwrap();
     let partial = stored(&killed, "kill");

@@ -193,28 +193,7 @@ impl Store {
             .map_err(&err)?
             .get("id"),
         };
-        for (d, design) in plan.designs.iter().enumerate() {
-            sqlx::query("INSERT OR IGNORE INTO design_points (study_id, design_index, parameters_json) VALUES (?, ?, ?)")
-                .bind(id)
-                .bind(d as i64)
-                .bind(design.to_json())
-                .execute(&mut *tx)
-                .await
-                .map_err(&err)?;
-            for (s, sample) in plan.samples.iter().enumerate() {
-                sqlx::query(
-                    "INSERT OR IGNORE INTO runs (study_id, design_index, sample_index, uncertain_json, status) \
-                     VALUES (?, ?, ?, ?, 'pending')",
-                )
-                .bind(id)
-                .bind(d as i64)
-                .bind(s as i64)
-                .bind(sample.to_json())
-                .execute(&mut *tx)
-                .await
-                .map_err(&err)?;
-            }
-        }
+        insert_designs(&mut tx, id, 0, &plan.designs, &plan.samples, "INSERT OR IGNORE").await.map_err(&err)?;
         tx.commit().await.map_err(&err)?;
         Ok(id)
     }
@@ -230,28 +209,7 @@ impl Store {
     ) -> Result<(), StudyError> {
         let err = self.err();
         let mut tx = self.pool.begin().await.map_err(&err)?;
-        for (k, design) in designs.iter().enumerate() {
-            let d = (first_index + k) as i64;
-            sqlx::query("INSERT INTO design_points (study_id, design_index, parameters_json) VALUES (?, ?, ?)")
-                .bind(study_id)
-                .bind(d)
-                .bind(design.to_json())
-                .execute(&mut *tx)
-                .await
-                .map_err(&err)?;
-            for (s, sample) in samples.iter().enumerate() {
-                sqlx::query(
-                    "INSERT INTO runs (study_id, design_index, sample_index, uncertain_json, status) VALUES (?, ?, ?, ?, 'pending')",
-                )
-                .bind(study_id)
-                .bind(d)
-                .bind(s as i64)
-                .bind(sample.to_json())
-                .execute(&mut *tx)
-                .await
-                .map_err(&err)?;
-            }
-        }
+        insert_designs(&mut tx, study_id, first_index, designs, samples, "INSERT").await.map_err(&err)?;
         tx.commit().await.map_err(&err)?;
         Ok(())
     }
@@ -437,6 +395,39 @@ impl Store {
         tx.commit().await.map_err(&err)?;
         Ok(true)
     }
+}
+
+/// Inserts design points from `first_index` on, each with one pending run per
+/// sample; `verb` is `INSERT` or `INSERT OR IGNORE` (re-registering a grid).
+async fn insert_designs(
+    tx: &mut sqlx::Transaction<'_, sqlx::Sqlite>,
+    study_id: i64,
+    first_index: usize,
+    designs: &[Assignment],
+    samples: &[Assignment],
+    verb: &str,
+) -> Result<(), sqlx::Error> {
+    for (k, design) in designs.iter().enumerate() {
+        let d = (first_index + k) as i64;
+        sqlx::query(&format!("{verb} INTO design_points (study_id, design_index, parameters_json) VALUES (?, ?, ?)"))
+            .bind(study_id)
+            .bind(d)
+            .bind(design.to_json())
+            .execute(&mut **tx)
+            .await?;
+        for (s, sample) in samples.iter().enumerate() {
+            sqlx::query(&format!(
+                "{verb} INTO runs (study_id, design_index, sample_index, uncertain_json, status) VALUES (?, ?, ?, ?, 'pending')"
+            ))
+            .bind(study_id)
+            .bind(d)
+            .bind(s as i64)
+            .bind(sample.to_json())
+            .execute(&mut **tx)
+            .await?;
+        }
+    }
+    Ok(())
 }
 
 /// Runs a store future to completion on a private current-thread runtime,
