@@ -18,6 +18,7 @@ pub enum TestFunction {
     Zdt1,
     /// Gramacy et al. (2016): minimise x1 + x2 on [0, 1]² subject to two
     /// non-linear constraints; optimum 0.5998 at (0.1954, 0.4044).
+    #[serde(rename = "gramacy")]
     GramacyConstrained,
 }
 
