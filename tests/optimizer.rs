@@ -5,7 +5,7 @@
 use argmin::core::{CostFunction, Error};
 use rayon::prelude::*;
 
-use catcher::optim::benchmark::{BenchReport, bench, bench_seed};
+use catcher::optim::benchmark::{BenchReport, bench_seed};
 use catcher::optim::test_functions::ZDT1_REFERENCE;
 use catcher::optim::{Evaluation, Method, Settings, TestFunction, optimize};
 
@@ -20,9 +20,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// One seed per rayon task: the seeds are independent.
 fn bench_parallel(f: TestFunction, m: Method, seeds: u64, budget: usize) -> BenchReport {
-    let mut report = bench(f, m, 0, budget, 1).unwrap();
-    report.runs = (0..seeds).into_par_iter().map(|s| bench_seed(f, m, s, budget, 1).unwrap()).collect();
-    report
+    let runs = (0..seeds).into_par_iter().map(|s| bench_seed(f, m, s, budget, 1).unwrap()).collect();
+    BenchReport { function: f, method: m, dim: f.dim(), budget, batch: 1, optimum: f.optimum(), runs }
 }
 
 #[test]

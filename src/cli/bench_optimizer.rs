@@ -37,14 +37,18 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(n) = a.iteration_cost {
-        if n < 2 || a.dim == 0 || a.batch == 0 {
-            return Err(UsageError(format!("--iteration-cost needs ≥ 2 evaluations and --dim, --batch ≥ 1 (got {n}, {}, {})", a.dim, a.batch)).into());
+        if n < a.batch + 2 || a.dim == 0 || a.batch == 0 {
+            return Err(UsageError(format!(
+                "--iteration-cost needs --dim, --batch ≥ 1 and at least batch + 2 evaluations (got {n} evaluations, dim {}, batch {})",
+                a.dim, a.batch
+            ))
+            .into());
         }
         let c = iteration_cost(n, a.dim, a.batch);
         if a.json {
             println!("{}", serde_json::to_string_pretty(&c)?);
         } else {
-            println!("one BO iteration (GP fits + acquisition, batch {}) after {} evaluations in {} dimensions, 1 constraint: {:.3} s", c.batch, c.evaluations, c.dim, c.seconds);
+            println!("one BO iteration (GP fits + acquisition, batch {}) after {} evaluations in {} dimensions, 1 constraint: {:.3} s mean, {:.3} s slowest of 5 data sets (first, cold iteration: {:.3} s mean)", c.batch, c.evaluations, c.dim, c.seconds, c.max_seconds, c.cold_seconds);
         }
         return Ok(());
     }

@@ -13,6 +13,7 @@ use rand::Rng;
 
 use super::gp::GaussianProcess;
 use super::normal::{ln_cdf, ln_h};
+use super::unit_box::{clamp, uniform};
 
 /// Smallest predictive standard deviation used, relative to the output scale.
 const MIN_STD: f64 = 1e-9;
@@ -53,7 +54,7 @@ impl Surrogates {
 /// Maximises `f` over the unit box: random candidates plus perturbations of
 /// `anchors` (the best points so far), then Nelder–Mead from the best few.
 pub fn maximise(f: &dyn Fn(&[f64]) -> f64, d: usize, anchors: &[Vec<f64>], rng: &mut impl Rng) -> Vec<f64> {
-    let mut candidates: Vec<Vec<f64>> = (0..512 + 128 * d).map(|_| (0..d).map(|_| rng.r#gen::<f64>()).collect()).collect();
+    let mut candidates = uniform(512 + 128 * d, d, rng);
     for a in anchors {
         for &scale in &[0.01, 0.05, 0.15] {
             for _ in 0..8 {
@@ -75,10 +76,6 @@ pub fn maximise(f: &dyn Fn(&[f64]) -> f64, d: usize, anchors: &[Vec<f64>], rng: 
 
 struct Negated<'a> {
     f: &'a dyn Fn(&[f64]) -> f64,
-}
-
-fn clamp(x: &[f64]) -> Vec<f64> {
-    x.iter().map(|v| v.clamp(0.0, 1.0)).collect()
 }
 
 impl CostFunction for Negated<'_> {

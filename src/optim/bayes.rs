@@ -19,13 +19,13 @@
 //! resumes.
 
 use argmin::core::{CostFunction, Error, IterState, KV, Problem, Solver, TerminationReason, TerminationStatus};
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::acquisition::{Surrogates, maximise};
-use super::evaluation::{Evaluation, Record};
+use super::evaluation::{Evaluation, Record, best_feasible};
 use super::gp::{FitOptions, GaussianProcess, Hyperparameters};
-use super::space_filling::maximin_latin_hypercube;
+use super::unit_box::{self, maximin_latin_hypercube, uniform};
 
 /// The argmin state of the unit-box optimisers: the best point and its value.
 pub type BoxState = IterState<Vec<f64>, (), (), (), (), f64>;
@@ -78,9 +78,7 @@ impl BayesianOptimizer {
     }
 
     fn rng(&self, stream: u64) -> ChaCha8Rng {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
-        rng.set_stream(stream);
-        rng
+        unit_box::stream(self.seed, stream)
     }
 
     fn warm(&self, slot: usize) -> Option<&Hyperparameters> {
@@ -100,7 +98,7 @@ impl BayesianOptimizer {
         let records = self.records.clone();
         let ok: Vec<&Record> = records.iter().filter(|r| !r.evaluation.failed).collect();
         if ok.len() < 2 {
-            return (0..k).map(|_| (0..self.dim).map(|_| rng.r#gen::<f64>()).collect()).collect();
+            return uniform(k, self.dim, &mut rng);
         }
         let x_ok: Vec<Vec<f64>> = ok.iter().map(|r| r.x.clone()).collect();
         let n_obj = ok[0].evaluation.objectives.len();
@@ -170,7 +168,7 @@ impl BayesianOptimizer {
     }
 
     fn random(&self, k: usize, rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
-        (0..k).map(|_| (0..self.dim).map(|_| rng.r#gen::<f64>()).collect()).collect()
+        uniform(k, self.dim, rng)
     }
 
     fn evaluate<O>(&mut self, problem: &mut Problem<O>, points: Vec<Vec<f64>>) -> Result<(), Error>
@@ -184,11 +182,7 @@ impl BayesianOptimizer {
 
     /// The state after new evaluations: best feasible point by the first objective.
     fn update(&self, state: BoxState) -> (BoxState, Option<KV>) {
-        let best = self
-            .records
-            .iter()
-            .filter(|r| r.evaluation.feasible())
-            .min_by(|a, b| a.evaluation.objectives[0].total_cmp(&b.evaluation.objectives[0]));
+        let best = best_feasible(&self.records);
         let kv = argmin::kv!("evaluations" => self.records.len() as u64;);
         match best {
             Some(r) => (state.param(r.x.clone()).cost(r.evaluation.objectives[0]), Some(kv)),

@@ -82,28 +82,55 @@ pub fn bench_seed(function: TestFunction, method: Method, seed: u64, budget: usi
 /// Wall time of one Bayesian-optimisation proposal of `batch` points after
 /// `evaluations` evaluations in `dim` dimensions with one constraint: the
 /// optimiser's own cost per iteration, which the simulations must dominate.
+/// Averaged over `REPEATS` data sets (one proposal's cost varies with how
+/// many L-BFGS steps the hyperparameter fits happen to take). "Warm" is an
+/// iteration of a running optimisation (hyperparameter fits start from the
+/// previous iteration's); "cold" the first one, with more random starts.
 #[derive(Debug, Clone, Serialize)]
 pub struct IterationCost {
     pub evaluations: usize,
     pub dim: usize,
     pub batch: usize,
+    /// Mean warm iteration, s.
     pub seconds: f64,
+    /// Slowest warm iteration, s.
+    pub max_seconds: f64,
+    /// Mean cold (first) iteration, s.
+    pub cold_seconds: f64,
 }
+
+const REPEATS: u64 = 5;
 
 pub fn iteration_cost(evaluations: usize, dim: usize, batch: usize) -> IterationCost {
     use rand::{Rng, SeedableRng};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-    let records = (0..evaluations)
-        .map(|_| {
-            let x: Vec<f64> = (0..dim).map(|_| rng.r#gen::<f64>()).collect();
-            let f = x.iter().map(|v| (3.0 * v).sin() + v * v).sum::<f64>();
-            let g = x.iter().sum::<f64>() - 0.6 * dim as f64;
-            Record { evaluation: Evaluation::new(vec![f], vec![g]), x }
+    let record = |x: Vec<f64>| {
+        let f = x.iter().map(|v| (3.0 * v).sin() + v * v).sum::<f64>();
+        let g = x.iter().sum::<f64>() - 0.6 * dim as f64;
+        Record { evaluation: Evaluation::new(vec![f], vec![g]), x }
+    };
+    let (cold, warm): (Vec<f64>, Vec<f64>) = (0..REPEATS)
+        .map(|seed| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7 + seed);
+            let records = (0..evaluations - batch).map(|_| record((0..dim).map(|_| rng.r#gen::<f64>()).collect())).collect();
+            let mut bo = BayesianOptimizer::new(dim, evaluations + batch, batch, 1, 1).with_records(records);
+            let started = Instant::now();
+            let first = bo.propose(batch);
+            let cold = started.elapsed().as_secs_f64();
+            let mut records = bo.records().to_vec();
+            records.extend(first.into_iter().map(record));
+            let mut bo = bo.with_records(records);
+            let started = Instant::now();
+            std::hint::black_box(bo.propose(batch));
+            (cold, started.elapsed().as_secs_f64())
         })
-        .collect();
-    let mut bo = BayesianOptimizer::new(dim, evaluations + batch, batch, 1, 1).with_records(records);
-    let started = Instant::now();
-    let points = bo.propose(batch);
-    std::hint::black_box(points);
-    IterationCost { evaluations, dim, batch, seconds: started.elapsed().as_secs_f64() }
+        .unzip();
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    IterationCost {
+        evaluations,
+        dim,
+        batch,
+        seconds: mean(&warm),
+        max_seconds: warm.iter().copied().fold(0.0, f64::max),
+        cold_seconds: mean(&cold),
+    }
 }

@@ -9,6 +9,7 @@ use std::sync::{Arc, Mutex};
 use argmin::core::{CostFunction, Error, SendAlias, SyncAlias};
 
 use super::evaluation::{Evaluation, Record, Trace};
+use super::unit_box::clamp;
 
 /// Returned (as the argmin error) when the budget is spent: the normal end
 /// of methods that do not count evaluations themselves.
@@ -31,10 +32,6 @@ impl<P> Budgeted<P> {
     pub fn new(inner: P, budget: usize, trace: Arc<Mutex<Trace>>) -> Self {
         Self { inner, budget, trace }
     }
-}
-
-fn clamp(x: &[f64]) -> Vec<f64> {
-    x.iter().map(|v| if v.is_nan() { 0.5 } else { v.clamp(0.0, 1.0) }).collect()
 }
 
 impl<P> CostFunction for Budgeted<P>

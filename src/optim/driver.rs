@@ -8,7 +8,7 @@ use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{CostFunction, Error, Executor, KV, PopulationState, State};
 use argmin::solver::neldermead::NelderMead;
 use argmin::solver::particleswarm::ParticleSwarm;
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -16,6 +16,7 @@ use super::bayes::{BayesianOptimizer, BoxState};
 use super::budget::{BudgetExhausted, Budgeted, Penalised};
 use super::evaluation::{Evaluation, Trace};
 use super::random_search::RandomSearch;
+use super::unit_box;
 
 /// The optimisation methods.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -161,8 +162,7 @@ where
             Executor::new(problem, solver).add_observer(reporter(), ObserverMode::Always).run().map(|_| ())
         }
         Method::Pso => {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            rng.set_stream(1);
+            let rng = unit_box::stream(seed, 1);
             let solver: ParticleSwarm<Vec<f64>, f64, ChaCha8Rng> =
                 ParticleSwarm::new((vec![0.0; d], vec![1.0; d]), (5 * d).clamp(batch.max(8), 40)).with_rng_generator(rng);
             Executor::new(Penalised(&problem), solver)
@@ -202,8 +202,7 @@ where
         if budget < before + d + 1 {
             break;
         }
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(restart);
+        let mut rng = unit_box::stream(seed, restart);
         let centre: Vec<f64> = (0..d).map(|_| rng.gen_range(0.2..0.8)).collect();
         let mut simplex = vec![centre.clone()];
         for i in 0..d {

@@ -37,6 +37,14 @@ pub struct Record {
     pub evaluation: Evaluation,
 }
 
+/// The feasible record with the lowest first objective.
+pub fn best_feasible(records: &[Record]) -> Option<&Record> {
+    records
+        .iter()
+        .filter(|r| r.evaluation.feasible())
+        .min_by(|a, b| a.evaluation.objectives[0].total_cmp(&b.evaluation.objectives[0]))
+}
+
 /// Every evaluation in the order made.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Trace(pub Vec<Record>);
@@ -52,10 +60,7 @@ impl Trace {
 
     /// The feasible record with the lowest first objective.
     pub fn best(&self) -> Option<&Record> {
-        self.0
-            .iter()
-            .filter(|r| r.evaluation.feasible())
-            .min_by(|a, b| a.evaluation.objectives[0].total_cmp(&b.evaluation.objectives[0]))
+        best_feasible(&self.0)
     }
 
     /// Best feasible first objective after each evaluation (`None` until one is feasible).

@@ -96,16 +96,24 @@ fn covariance_matrix(x: &[Vec<f64>], h: &Hyperparameters, jitter: f64) -> DMatri
     k
 }
 
-/// Cholesky factor of K, adding jitter until it exists.
-fn factor(x: &[Vec<f64>], h: &Hyperparameters) -> Result<DMatrix<f64>, GpError> {
-    let mut jitter = 0.0;
-    for _ in 0..7 {
-        if let Some(c) = covariance_matrix(x, h, jitter).cholesky() {
-            return Ok(c.unpack());
+/// Lower Cholesky factor of K, adding diagonal jitter (1e-10 … 1e-5) until it exists.
+fn cholesky_with_jitter(mut k: DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let mut added = 0.0;
+    for jitter in [0.0, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5] {
+        for a in 0..k.nrows() {
+            k[(a, a)] += jitter - added;
         }
-        jitter = if jitter == 0.0 { 1e-10 } else { jitter * 10.0 };
+        added = jitter;
+        if let Some(c) = k.clone().cholesky() {
+            return Some(c.unpack());
+        }
     }
-    Err(GpError::NotPositiveDefinite)
+    None
+}
+
+/// Cholesky factor of the data's K.
+fn factor(x: &[Vec<f64>], h: &Hyperparameters) -> Result<DMatrix<f64>, GpError> {
+    cholesky_with_jitter(covariance_matrix(x, h, 0.0)).ok_or(GpError::NotPositiveDefinite)
 }
 
 impl GaussianProcess {
@@ -332,41 +340,23 @@ impl<'a> NegLnLikelihood<'a> {
     }
 
     fn compute(&self, u: &[f64]) -> (f64, Vec<f64>) {
-        const SQRT_5: f64 = 2.23606797749979;
         let (n, d) = (self.x.len(), u.len() - 2);
         let h = from_unconstrained(u);
         let inv_l2: Vec<f64> = h.length_scales.iter().map(|l| 1.0 / (l * l)).collect();
-        // Scaled distance r and e^{−√5 r} of every pair a > b, computed once for K and ∂K.
-        let pairs = n * (n - 1) / 2;
-        let (mut r, mut e) = (Vec::with_capacity(pairs), Vec::with_capacity(pairs));
+        // ρ(r) and the length-scale factor of every pair a > b, computed once for K and ∂K.
+        let mut pairs = Vec::with_capacity(n * (n - 1) / 2);
         let mut k = DMatrix::zeros(n, n);
         for a in 0..n {
             k[(a, a)] = h.signal_variance + h.noise_variance;
             for b in 0..a {
-                let ab = a * n + b;
-                let rr = (0..d).map(|j| self.sq_diff[j][ab] * inv_l2[j]).sum::<f64>().sqrt();
-                let ee = (-SQRT_5 * rr).exp();
-                let s5 = SQRT_5 * rr;
-                let v = h.signal_variance * (1.0 + s5 + s5 * s5 / 3.0) * ee;
-                k[(a, b)] = v;
-                k[(b, a)] = v;
-                r.push(rr);
-                e.push(ee);
+                let r = (0..d).map(|j| self.sq_diff[j][a * n + b] * inv_l2[j]).sum::<f64>().sqrt();
+                let (rho, factor) = Hyperparameters::correlation_and_factor(r);
+                k[(a, b)] = h.signal_variance * rho;
+                k[(b, a)] = h.signal_variance * rho;
+                pairs.push((rho, factor));
             }
         }
-        let mut jitter = 0.0;
-        let l = loop {
-            if let Some(c) = k.clone().cholesky() {
-                break c.unpack();
-            }
-            jitter = if jitter == 0.0 { 1e-10 } else { jitter * 10.0 };
-            if jitter > 1e-4 {
-                return (f64::INFINITY, vec![0.0; u.len()]);
-            }
-            for a in 0..n {
-                k[(a, a)] += jitter * 0.9;
-            }
-        };
+        let Some(l) = cholesky_with_jitter(k) else { return (f64::INFINITY, vec![0.0; u.len()]) };
         let alpha = solve_cholesky(&l, &self.y);
         let ln_det: f64 = 2.0 * l.diagonal().iter().map(|v| v.ln()).sum::<f64>();
         let cost = 0.5 * self.y.dot(&alpha) + 0.5 * ln_det + 0.5 * n as f64 * (2.0 * std::f64::consts::PI).ln();
@@ -380,11 +370,10 @@ impl<'a> NegLnLikelihood<'a> {
             g_theta[d + 1] += w * h.noise_variance;
             for b in 0..a {
                 let w = 2.0 * (alpha[a] * alpha[b] - k_inv[(a, b)]);
-                let (rr, ee) = (r[p], e[p]);
+                let (rho, factor) = pairs[p];
                 p += 1;
-                let s5 = SQRT_5 * rr;
-                g_theta[d] += w * h.signal_variance * (1.0 + s5 + s5 * s5 / 3.0) * ee;
-                let f = w * h.signal_variance * 5.0 / 3.0 * (1.0 + s5) * ee;
+                g_theta[d] += w * h.signal_variance * rho;
+                let f = w * h.signal_variance * factor;
                 let ab = a * n + b;
                 for j in 0..d {
                     g_theta[j] += f * self.sq_diff[j][ab] * inv_l2[j];

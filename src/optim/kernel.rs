@@ -22,8 +22,7 @@ pub struct Hyperparameters {
 impl Hyperparameters {
     /// The correlation part (1 + √5 r + 5r²/3) e^{−√5 r} at scaled distance r.
     pub fn correlation(r: f64) -> f64 {
-        let s = SQRT_5 * r;
-        (1.0 + s + s * s / 3.0) * (-s).exp()
+        Self::correlation_and_factor(r).0
     }
 
     /// r between two points.
@@ -39,7 +38,14 @@ impl Hyperparameters {
     /// −(1/r) dρ/dr = (5/3)(1 + √5 r) e^{−√5 r}: the factor of every length-scale derivative,
     /// ∂k/∂ln ℓ_j = σ² · this · (Δ_j/ℓ_j)².
     pub fn length_scale_factor(r: f64) -> f64 {
-        5.0 / 3.0 * (1.0 + SQRT_5 * r) * (-SQRT_5 * r).exp()
+        Self::correlation_and_factor(r).1
+    }
+
+    /// Both of the above from one exponential (the likelihood gradient needs both per pair).
+    pub fn correlation_and_factor(r: f64) -> (f64, f64) {
+        let s = SQRT_5 * r;
+        let e = (-s).exp();
+        ((1.0 + s + s * s / 3.0) * e, 5.0 / 3.0 * (1.0 + s) * e)
     }
 }
 

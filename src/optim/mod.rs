@@ -19,8 +19,8 @@ pub mod hypervolume;
 pub mod kernel;
 pub mod normal;
 pub mod random_search;
-pub mod space_filling;
 pub mod test_functions;
+pub mod unit_box;
 
 pub use driver::{Method, OptimizeError, Progress, Settings, optimize};
 pub use evaluation::{Evaluation, Record, Trace};

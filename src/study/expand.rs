@@ -63,7 +63,7 @@ fn cartesian(vars: &[Variable], kind: &str) -> Result<Vec<Assignment>, StudyErro
 /// stratum, strata paired by independent random permutations.
 fn latin_hypercube(vars: &[Variable], n: usize, seed: u64) -> Vec<Assignment> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    crate::optim::space_filling::latin_hypercube(n, vars.len(), &mut rng).iter().map(|u| from_unit_box(vars, u)).collect()
+    crate::optim::unit_box::latin_hypercube(n, vars.len(), &mut rng).iter().map(|u| from_unit_box(vars, u)).collect()
 }
 
 /// The design point at `u` in the unit box: each variable's `[min, max]`,

@@ -1,7 +1,27 @@
-//! Space-filling designs of the unit box: the initial design of the Bayesian
-//! optimiser and the Latin hypercube of studies.
+//! The unit box [0, 1]^d every method searches: keeping points inside it,
+//! the seeded random streams points are drawn from, and space-filling
+//! designs (the Bayesian optimiser's initial design, studies' Latin hypercube).
 
-use rand::Rng;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// `x` clamped into the box (a NaN coordinate goes to the centre).
+pub fn clamp(x: &[f64]) -> Vec<f64> {
+    x.iter().map(|v| if v.is_nan() { 0.5 } else { v.clamp(0.0, 1.0) }).collect()
+}
+
+/// Random stream `stream` of `seed`: proposals draw from the stream named by
+/// their evaluation index, so a replay draws the same numbers.
+pub fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng
+}
+
+/// `k` uniform points.
+pub fn uniform(k: usize, d: usize, rng: &mut impl Rng) -> Vec<Vec<f64>> {
+    (0..k).map(|_| (0..d).map(|_| rng.r#gen::<f64>()).collect()).collect()
+}
 
 /// Latin hypercube of `n` points in `[0, 1]^d`: each axis cut into `n`
 /// strata, one point per stratum, strata paired by random permutations.
