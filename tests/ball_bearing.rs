@@ -92,3 +92,42 @@ fn zero_speed_stiffness_matches_the_zero_clearance_load_zone_closed_form() {
     let k20 = catcher::analysis::radial_stiffness(b, 20_000.0 * std::f64::consts::PI / 30.0, 500.0);
     assert!((k20 / k0 - 1.0).abs() > 0.05);
 }
+
+fn ball_bearings(sets: &[&str]) -> Result<Vec<catcher::model::bearing::BallBearing>, String> {
+    let o: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
+    let c = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &o).map_err(|e| e.to_string())?;
+    Ok(c.model.bearings.into_iter().map(|b| if let AuxBearing::Ball(b) = b { b } else { panic!("ball case") }).collect())
+}
+
+#[test]
+fn named_bearings_fill_the_geometry_and_fields_of_the_case_override_them() {
+    // The shipped case names "table2"; spelling its fields out builds the same bearing.
+    let preset = ball_bearings(&[]).unwrap();
+    let explicit = ball_bearings(&[
+        "bearing.bore_mm=80.0",
+        "bearing.outer_ring_thickness_mm=5.5",
+        "bearing.width_mm=22.0",
+        "bearing.pitch_diameter_mm=110.0",
+        "bearing.ball_diameter_mm=19.05",
+        "bearing.n_balls=10",
+        "bearing.drag.pitch_diameter_mm=110.0",
+    ])
+    .unwrap();
+    assert_eq!(format!("{preset:?}"), format!("{explicit:?}"));
+    assert_eq!(preset[0].n_balls, 10);
+    assert!((preset[0].ball_diameter - 19.05e-3).abs() < 1e-12);
+
+    let b6016 = ball_bearings(&["bearing.preset=6016"]).unwrap();
+    assert_eq!(b6016[0].n_balls, 12);
+    assert!((b6016[0].ball_diameter - 15.875e-3).abs() < 1e-12 && (b6016[0].pitch_diameter - 102.5e-3).abs() < 1e-12);
+    assert_eq!(ball_bearings(&["bearing.preset=6016", "bearing.n_balls=11"]).unwrap()[1].n_balls, 11);
+
+    let e = ball_bearings(&["bearing.preset=6017"]).unwrap_err();
+    assert!(e.contains("preset") && e.contains("unknown bearing '6017'") && e.contains("6016"), "{e}");
+    // Without a preset every geometry field is required, by name.
+    let text = std::fs::read_to_string("studies/cases/ball-fixed-mu035.toml").unwrap().replace("preset = \"table2\"\n", "");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("c.toml"), text).unwrap();
+    let e = load(&dir.path().join("c.toml"), &[]).unwrap_err().to_string();
+    assert!(e.contains("bore_mm") && e.contains("missing"), "{e}");
+}

@@ -11,6 +11,7 @@ use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor
 use crate::model::support::{LinearMount, Support};
 use crate::sim::{Dopri5, DropModel, Integrator, Rk4, SolverSettings};
 
+use super::bearing_catalogue::{self, BallGeometry};
 use super::error::CaseError;
 use super::spec::*;
 
@@ -93,7 +94,7 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
         let shaft = rotor.elements[at.min(n_nodes - 2)].material;
         let width = positive(&f("width_mm"), r.width_mm)? * MM;
         let friction = build_friction(&r.friction, &f)?;
-        let drag = build_drag(r.drag.as_ref(), &f)?;
+        let drag = build_drag(r.drag.as_ref(), &f, None)?;
         let support = build_support(&r.support, &f, base_dir)?;
         bearings.push(AuxBearing::Ring(RingBearing {
             name: r.name.clone(),
@@ -184,14 +185,18 @@ fn build_friction(fr: &FrictionSpec, f: &dyn Fn(&str) -> String) -> Result<Strib
     })
 }
 
-fn build_drag(d: Option<&DragSpec>, f: &dyn Fn(&str) -> String) -> Result<DragTorque, CaseError> {
+/// Palmgren drag; `bearing_pitch_mm` (a ball bearing's) is the default pitch diameter.
+fn build_drag(d: Option<&DragSpec>, f: &dyn Fn(&str) -> String, bearing_pitch_mm: Option<f64>) -> Result<DragTorque, CaseError> {
     Ok(match d {
         None => DragTorque::none(),
         Some(d) => DragTorque {
             f0: non_negative(&f("drag.f0"), d.f0)?,
             f1: non_negative(&f("drag.f1"), d.f1)?,
             viscosity_cst: non_negative(&f("drag.viscosity_cst"), d.viscosity_cst)?,
-            pitch_diameter: positive(&f("drag.pitch_diameter_mm"), d.pitch_diameter_mm)? * MM,
+            pitch_diameter: match d.pitch_diameter_mm.or(bearing_pitch_mm) {
+                Some(p) => positive(&f("drag.pitch_diameter_mm"), p)? * MM,
+                None => return Err(CaseError::invalid(f("drag.pitch_diameter_mm"), "missing: the ring AB has no pitch diameter of its own")),
+            },
         },
     })
 }
@@ -232,6 +237,46 @@ fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String, base_dir: &std::pa
     })
 }
 
+/// The ball bearing's geometry: the case's fields, else its preset's.
+fn ball_geometry(b: &BallSpec, f: &dyn Fn(&str) -> String) -> Result<BallGeometry, CaseError> {
+    let preset = match &b.preset {
+        None => None,
+        Some(name) => Some(bearing_catalogue::ball_bearing(name).ok_or_else(|| {
+            CaseError::invalid(f("preset"), format!("unknown bearing '{name}', expected one of {}", bearing_catalogue::NAMES.join(", ")))
+        })?),
+    };
+    let pick = |field: &str, own: Option<f64>, from: fn(&BallGeometry) -> f64| {
+        own.or(preset.as_ref().map(from)).ok_or_else(|| {
+            CaseError::invalid(f(field), format!("missing: give it, or a `preset` ({})", bearing_catalogue::NAMES.join(", ")))
+        })
+    };
+    let bore_mm = pick("bore_mm", b.bore_mm, |g| g.bore_mm)?;
+    let (pitch_diameter_mm, ball_diameter_mm) = (
+        pick("pitch_diameter_mm", b.pitch_diameter_mm, |g| g.pitch_diameter_mm)?,
+        pick("ball_diameter_mm", b.ball_diameter_mm, |g| g.ball_diameter_mm)?,
+    );
+    // An outer diameter given in the case is used as given; else the preset's wall, if it has one.
+    let outer_ring_thickness_mm = b.outer_ring_thickness_mm.or_else(|| {
+        if b.outer_diameter_mm.is_some() { None } else { preset.as_ref().and_then(|g| g.outer_ring_thickness_mm) }
+    });
+    let outer_diameter_mm = match outer_ring_thickness_mm {
+        Some(t) => pitch_diameter_mm + ball_diameter_mm + 2.0 * t,
+        None => pick("outer_diameter_mm", b.outer_diameter_mm, |g| g.outer_diameter_mm)?,
+    };
+    Ok(BallGeometry {
+        bore_mm,
+        outer_diameter_mm,
+        width_mm: pick("width_mm", b.width_mm, |g| g.width_mm)?,
+        pitch_diameter_mm,
+        ball_diameter_mm,
+        n_balls: match b.n_balls {
+            Some(n) => n,
+            None => pick("n_balls", None, |g| g.n_balls as f64)? as usize,
+        },
+        outer_ring_thickness_mm,
+    })
+}
+
 /// Ball bearing from its geometry (section 2.1): masses, spin inertia and the
 /// Hertz constants of both ball contacts.
 fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &std::path::Path) -> Result<BallBearing, CaseError> {
@@ -245,7 +290,8 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
         density: positive(&f("density_kg_m3"), b.density_kg_m3)?,
     };
     let clearance = positive(&f("clearance_mm"), b.clearance_mm)? * MM;
-    let bore = positive(&f("bore_mm"), b.bore_mm)? * MM;
+    let g = ball_geometry(b, &f)?;
+    let bore = positive(&f("bore_mm"), g.bore_mm)? * MM;
     let shaft_radius = rotor.surface_radius(at);
     if (bore / 2.0 - (shaft_radius + clearance)).abs() > 1e-6 {
         return Err(CaseError::invalid(
@@ -255,31 +301,31 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
                 2.0 * shaft_radius / MM,
                 clearance / MM,
                 2.0 * (shaft_radius + clearance) / MM,
-                b.bore_mm
+                g.bore_mm
             ),
         ));
     }
-    let d = positive(&f("ball_diameter_mm"), b.ball_diameter_mm)? * MM;
-    let dm = positive(&f("pitch_diameter_mm"), b.pitch_diameter_mm)? * MM;
-    let width = positive(&f("width_mm"), b.width_mm)? * MM;
-    if b.n_balls < 3 {
-        return Err(CaseError::invalid(f("n_balls"), format!("must be ≥ 3, got {}", b.n_balls)));
+    let d = positive(&f("ball_diameter_mm"), g.ball_diameter_mm)? * MM;
+    let dm = positive(&f("pitch_diameter_mm"), g.pitch_diameter_mm)? * MM;
+    let width = positive(&f("width_mm"), g.width_mm)? * MM;
+    if g.n_balls < 3 {
+        return Err(CaseError::invalid(f("n_balls"), format!("must be ≥ 3, got {}", g.n_balls)));
     }
     let inner_raceway = dm - d;
     if inner_raceway <= bore {
         return Err(CaseError::invalid(f("pitch_diameter_mm"), format!("pitch minus ball diameter ({:.2} mm) must exceed the bore", inner_raceway / MM)));
     }
     let outer_raceway = dm + d;
-    let outer_diameter = match b.outer_ring_thickness_mm {
+    let outer_diameter = match g.outer_ring_thickness_mm {
         Some(t) => outer_raceway + 2.0 * positive(&f("outer_ring_thickness_mm"), t)? * MM,
         None => {
-            let od = positive(&f("outer_diameter_mm"), b.outer_diameter_mm)? * MM;
+            let od = positive(&f("outer_diameter_mm"), g.outer_diameter_mm)? * MM;
             if od <= outer_raceway {
                 return Err(CaseError::invalid(
                     f("outer_diameter_mm"),
                     format!(
                         "{} mm is not larger than the outer raceway (pitch + ball = {:.2} mm); give outer_ring_thickness_mm",
-                        b.outer_diameter_mm,
+                        g.outer_diameter_mm,
                         outer_raceway / MM
                     ),
                 ));
@@ -308,7 +354,7 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
         let capacities = [
             rho * pi * (bore / 2.0).powi(2) * shaft_l * cp,
             inner_race_mass * cp,
-            b.n_balls as f64 * ball_mass * cp,
+            g.n_balls as f64 * ball_mass * cp,
             outer_race_mass * cp,
             rho * pi / 4.0 * (housing_d * housing_d - outer_diameter * outer_diameter) * housing_l * cp,
         ];
@@ -321,7 +367,7 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
             housing_length: positive(&f("thermal.housing_length_mm"), housing_l / MM)? * MM,
             width,
             ball_radius: d / 2.0,
-            n_balls: b.n_balls,
+            n_balls: g.n_balls,
             shaft_length: shaft_l,
             k_steel: positive(&f("thermal.k_steel_w_per_m_k"), th.k_steel_w_per_m_k)?,
             k_lubricant: positive(&f("thermal.k_lubricant_w_per_m_k"), th.k_lubricant_w_per_m_k)?,
@@ -347,7 +393,7 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
             },
             friction: build_friction(&b.friction, &f)?,
         },
-        n_balls: b.n_balls,
+        n_balls: g.n_balls,
         ball_diameter: d,
         pitch_diameter: dm,
         diametral_clearance: non_negative(&f("diametral_clearance_um"), b.diametral_clearance_um)? * 1e-6,
@@ -358,7 +404,7 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
         inner_race_mass,
         inner_race_spin_inertia,
         outer_race_mass,
-        drag: build_drag(b.drag.as_ref(), &f)?,
+        drag: build_drag(b.drag.as_ref(), &f, Some(g.pitch_diameter_mm))?,
         support: build_support(&b.support, &f, base_dir)?,
         gravity,
         fatigue: {

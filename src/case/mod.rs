@@ -5,6 +5,7 @@
 //! the solver. Field names carry their unit (`clearance_mm`, `speed_rpm`);
 //! everything is converted to SI once, in [`build`].
 
+pub mod bearing_catalogue;
 mod build;
 mod error;
 mod overrides;

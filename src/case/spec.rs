@@ -146,13 +146,18 @@ pub struct BallSpec {
     pub node: usize,
     /// Radial clearance between shaft and inner-race bore, mm.
     pub clearance_mm: f64,
+    /// A named bearing whose geometry fills the fields below that the case
+    /// leaves out: `"table2"` (Table 2) or `"6016"` (Tables 7, 9; a bare
+    /// `--set bearing.preset=6016` is read as the name too).
+    #[serde(default, deserialize_with = "name_or_number")]
+    pub preset: Option<String>,
     /// Inner-race bore, mm (must equal the shaft diameter plus twice the clearance).
-    pub bore_mm: f64,
-    pub outer_diameter_mm: f64,
-    pub width_mm: f64,
-    pub pitch_diameter_mm: f64,
-    pub ball_diameter_mm: f64,
-    pub n_balls: usize,
+    pub bore_mm: Option<f64>,
+    pub outer_diameter_mm: Option<f64>,
+    pub width_mm: Option<f64>,
+    pub pitch_diameter_mm: Option<f64>,
+    pub ball_diameter_mm: Option<f64>,
+    pub n_balls: Option<usize>,
     /// Groove curvature factors f = r_groove/D; defaults 0.52 (inner), 0.53 (outer).
     #[serde(default = "default_f_inner")]
     pub f_inner: f64,
@@ -295,6 +300,20 @@ fn default_surface_friction() -> f64 {
     0.2
 }
 
+/// A name that may be written as a bare number (bearing designations).
+fn name_or_number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Name {
+        Text(String),
+        Number(u64),
+    }
+    Ok(Option::<Name>::deserialize(d)?.map(|n| match n {
+        Name::Text(s) => s,
+        Name::Number(n) => n.to_string(),
+    }))
+}
+
 fn default_f_inner() -> f64 {
     0.52
 }
@@ -351,7 +370,8 @@ pub struct FrictionSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DragSpec {
-    pub pitch_diameter_mm: f64,
+    /// Pitch diameter d_m of eq. (29), mm; a ball bearing's own by default.
+    pub pitch_diameter_mm: Option<f64>,
     /// Lubrication factor f0; default 2 (grease-lubricated deep-groove ball bearing).
     #[serde(default = "default_f0")]
     pub f0: f64,
