@@ -107,3 +107,47 @@ fn fit_oring_writes_a_stable_passive_model() {
     let bad = catcher().args(["fit-oring", "no/such.csv"]).output().unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// The O-ring mount of the chapter V case built with `sets` overrides.
+fn oring_mount(sets: &[String]) -> Result<catcher::model::support::OringMount, String> {
+    let o: Vec<catcher::case::Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
+    let c = catcher::case::load(std::path::Path::new("studies/cases/ball-oring-mu035.toml"), &o).map_err(|e| e.to_string())?;
+    let catcher::model::bearing::AuxBearing::Ball(b) = &c.model.bearings[0] else { panic!("ball case") };
+    let catcher::model::support::Support::Oring(m) = &b.support else { panic!("O-ring support") };
+    Ok(m.clone())
+}
+
+#[test]
+fn a_fitted_model_json_is_a_support_input_equal_to_its_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = std::fs::canonicalize("data/oring/synthetic-viton70-squeeze20.csv").unwrap();
+    let out = catcher().arg("fit-oring").arg(&csv).args(["--terms", "8", "--out"]).arg(dir.path()).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let model = dir.path().join("model.json");
+    let from_model = oring_mount(&["bearing.support.data=[]".into(), format!("bearing.support.model=\"{}\"", model.display())]).unwrap();
+    let from_data = oring_mount(&[format!("bearing.support.data=[\"{}\"]", csv.display()), "bearing.support.terms=8".into()]).unwrap();
+    assert_eq!(from_model.rates.len(), 8);
+    assert_eq!(from_model.n_rings, 2.0);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+    assert!(close(from_model.direct, from_data.direct));
+    for j in 0..8 {
+        assert!(close(from_model.rates[j], from_data.rates[j]) && close(from_model.residues[j], from_data.residues[j]), "term {j}");
+    }
+
+    // A squeeze ratio the model was not fitted at is refused, and so is a model that is not stable or passive.
+    let wrong = oring_mount(&["bearing.support.data=[]".into(), format!("bearing.support.model=\"{}\"", model.display()), "bearing.support.squeeze_ratio_percent=10".into()]).unwrap_err();
+    assert!(wrong.contains("support.model") && wrong.contains("fitted at squeeze_ratio_percent 20"), "{wrong}");
+    let both = oring_mount(&[format!("bearing.support.model=\"{}\"", model.display())]).unwrap_err();
+    assert!(both.contains("not both"), "{both}");
+    let text = std::fs::read_to_string(&model).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    json["poles"][0][0] = serde_json::json!(5.0);
+    std::fs::write(dir.path().join("unstable.json"), json.to_string()).unwrap();
+    let e = oring_mount(&["bearing.support.data=[]".into(), format!("bearing.support.model=\"{}\"", dir.path().join("unstable.json").display())]).unwrap_err();
+    assert!(e.contains("poles[0]") && e.contains("stable"), "{e}");
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    json["residues"][1][0] = serde_json::json!(1e6);
+    std::fs::write(dir.path().join("active.json"), json.to_string()).unwrap();
+    let e = oring_mount(&["bearing.support.data=[]".into(), format!("bearing.support.model=\"{}\"", dir.path().join("active.json").display())]).unwrap_err();
+    assert!(e.contains("residues[1]") && e.contains("passive"), "{e}");
+}

@@ -203,22 +203,31 @@ fn build_drag(d: Option<&DragSpec>, f: &dyn Fn(&str) -> String, bearing_pitch_mm
 
 fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String, base_dir: &std::path::Path) -> Result<Support, CaseError> {
     Ok(match s {
-        SupportSpec::Oring { data, squeeze_ratio_percent, n_rings, terms, target_error } => {
-            let sets = data
-                .iter()
-                .map(|p| crate::fit::OringData::read(&base_dir.join(p)))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|m| CaseError::invalid(f("support.data"), m))?;
-            if terms == &Some(0) {
-                return Err(CaseError::invalid(f("support.terms"), "must be ≥ 1, got 0"));
-            }
-            let model = crate::fit::model_at_squeeze(
-                &sets,
-                *squeeze_ratio_percent,
-                *terms,
-                positive(&f("support.target_error"), *target_error)?,
-            )
-            .map_err(|m| CaseError::invalid(f("support.squeeze_ratio_percent"), m))?;
+        SupportSpec::Oring { data, model, squeeze_ratio_percent, n_rings, terms, target_error } => {
+            let model = match (data.is_empty(), model) {
+                (false, None) => {
+                    let squeeze = squeeze_ratio_percent.ok_or_else(|| {
+                        CaseError::invalid(f("support.squeeze_ratio_percent"), "missing: the data are interpolated at this squeeze ratio")
+                    })?;
+                    let sets = data
+                        .iter()
+                        .map(|p| crate::fit::OringData::read(&base_dir.join(p)))
+                        .collect::<Result<Vec<_>, _>>()
+                        .map_err(|m| CaseError::invalid(f("support.data"), m))?;
+                    if terms == &Some(0) {
+                        return Err(CaseError::invalid(f("support.terms"), "must be ≥ 1, got 0"));
+                    }
+                    crate::fit::model_at_squeeze(&sets, squeeze, *terms, positive(&f("support.target_error"), *target_error)?)
+                        .map_err(|m| CaseError::invalid(f("support.squeeze_ratio_percent"), m))?
+                }
+                (true, Some(path)) => fitted_model(&base_dir.join(path), *squeeze_ratio_percent, &|m| CaseError::invalid(f("support.model"), m))?,
+                _ => {
+                    return Err(CaseError::invalid(
+                        f("support"),
+                        "give `data` (O-ring CSV files, interpolated at squeeze_ratio_percent) or `model` (a fitted model.json), not both",
+                    ));
+                }
+            };
             Support::Oring(crate::model::support::OringMount {
                 residues: model.residues(),
                 direct: model.direct(),
@@ -235,6 +244,31 @@ fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String, base_dir: &std::pa
             damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
         }),
     })
+}
+
+/// A fitted O-ring model from its `model.json`; a squeeze ratio the case
+/// states must be the one the model's data were measured at.
+fn fitted_model(
+    path: &std::path::Path,
+    squeeze_ratio_percent: Option<f64>,
+    err: &dyn Fn(String) -> CaseError,
+) -> Result<crate::fit::RelaxationModel, CaseError> {
+    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read '{}': {e}", path.display())))?;
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| err(format!("'{}' is not JSON: {e}", path.display())))?;
+    let model = crate::fit::RelaxationModel::from_json(&json).map_err(|m| err(format!("'{}': {m}", path.display())))?;
+    if let Some(q) = squeeze_ratio_percent {
+        let stated = json.pointer("/metadata/squeeze_ratio_percent").and_then(|v| v.as_str()).and_then(|s| s.trim().parse::<f64>().ok());
+        match stated {
+            Some(m) if (m - q).abs() > 1e-9 => {
+                return Err(err(format!(
+                    "'{}' was fitted at squeeze_ratio_percent {m}, the case asks for {q}: give the data files to interpolate",
+                    path.display()
+                )));
+            }
+            _ => {}
+        }
+    }
+    Ok(model)
 }
 
 /// The ball bearing's geometry: the case's fields, else its preset's.

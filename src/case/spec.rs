@@ -404,8 +404,13 @@ pub enum SupportSpec {
     /// stiffness from data files (relative to the case file), fitted and
     /// interpolated to the squeeze ratio.
     Oring {
+        /// O-ring data files (CSV), fitted on one pole grid and interpolated at `squeeze_ratio_percent`…
+        #[serde(default)]
         data: Vec<String>,
-        squeeze_ratio_percent: f64,
+        /// …or one fitted model (`model.json` of `catcher fit-oring`) used as it is.
+        model: Option<String>,
+        /// Required with `data`; with `model`, checked against the model's metadata.
+        squeeze_ratio_percent: Option<f64>,
         #[serde(default = "default_rings")]
         n_rings: f64,
         terms: Option<usize>,

@@ -96,6 +96,47 @@ impl RelaxationModel {
         })
     }
 
+    /// Reads the `model.json` form back (`catcher fit-oring`'s output, or a
+    /// model fitted elsewhere in the same form). Refuses a model that is not
+    /// stable (every pole real and negative) or not passive (every relaxation
+    /// modulus k_j = −r_j/p_j and the static stiffness D − Σk_j non-negative).
+    pub fn from_json(v: &serde_json::Value) -> Result<Self, String> {
+        let pairs = |key: &str| -> Result<Vec<(f64, f64)>, String> {
+            let list = v.get(key).and_then(|x| x.as_array()).ok_or_else(|| format!("`{key}`: missing, expected a list of [re, im]"))?;
+            list.iter()
+                .enumerate()
+                .map(|(j, x)| match x.as_array().map(|a| a.iter().map(|c| c.as_f64()).collect::<Option<Vec<f64>>>()) {
+                    Some(Some(c)) if c.len() == 2 && c.iter().all(|v| v.is_finite()) => Ok((c[0], c[1])),
+                    _ => Err(format!("`{key}[{j}]`: expected [re, im] with finite numbers, got {x}")),
+                })
+                .collect()
+        };
+        let (poles, residues) = (pairs("poles")?, pairs("residues")?);
+        if poles.is_empty() || poles.len() != residues.len() {
+            return Err(format!("`poles` and `residues` must be non-empty lists of equal length, got {} and {}", poles.len(), residues.len()));
+        }
+        let direct = v.get("direct").and_then(|x| x.as_f64()).filter(|d| d.is_finite()).ok_or("`direct`: missing or not a number")?;
+        let mut model = Self { rates: Vec::new(), moduli: Vec::new(), static_stiffness: 0.0 };
+        for (j, ((pr, pi), (rr, ri))) in poles.iter().zip(&residues).enumerate() {
+            if !(*pr < 0.0) || *pi != 0.0 {
+                return Err(format!("`poles[{j}]` = [{pr}, {pi}]: a relaxation model needs real poles in the open left half-plane (stable)"));
+            }
+            // Pole −p_j and residue r_j = −k_j p_j of a relaxation term.
+            let k = rr / pr;
+            if *ri != 0.0 || k < 0.0 {
+                return Err(format!("`residues[{j}]` = [{rr}, {ri}]: gives relaxation modulus {k} N/m; it must be real and ≤ 0 (passive)"));
+            }
+            model.rates.push(-pr);
+            model.moduli.push(k);
+        }
+        model.static_stiffness = direct - model.moduli.iter().sum::<f64>();
+        if model.static_stiffness < -1e-9 * direct.abs() {
+            return Err(format!("`direct` = {direct} N/m is below the sum of the moduli: static stiffness {} N/m < 0 (not passive)", model.static_stiffness));
+        }
+        model.static_stiffness = model.static_stiffness.max(0.0);
+        Ok(model)
+    }
+
     pub fn report(&self, data: &OringData) -> FitReport {
         let (mut max, mut sum, mut max_gamma) = (0.0f64, 0.0, 0.0f64);
         for p in &data.points {
