@@ -220,3 +220,48 @@ fn bad_study_files_and_names_give_status_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no study named 'nosuch'"));
 }
+
+#[test]
+fn a_baseline_runs_as_its_own_design_and_sits_where_at_places_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write_study(dir.path(), "base", 2, 0.05);
+    let text = std::fs::read_to_string(&study).unwrap()
+        + "\n[[baseline]]\nlabel = \"rigid mount\"\nset = ['bearing.support={type=\"fixed\"}']\nat = [0.0]\n";
+    std::fs::write(&study, &text).unwrap();
+    let db = dir.path().join("b.db");
+    let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stored = runs(&db, "base");
+    assert_eq!(stored.len(), 6, "2 designs + 1 baseline, × 2 frictions");
+    let baseline: Vec<&RunRow> = stored.iter().filter(|r| r.design.get("baseline") == Some(1.0)).collect();
+    assert_eq!(baseline.len(), 2);
+    assert_eq!(baseline[0].design.get("bearing.support.stiffness_n_per_m"), Some(0.0));
+    // The baseline run is the base case with its `set`, nothing else.
+    let sample = baseline[1].sample.get("bearing.friction.mu_dynamic").unwrap();
+    let o: Vec<catcher::case::Override> = ["bearing.support={type=\"fixed\"}".to_string(), "drop.duration_s=0.05".into(), format!("bearing.friction.mu_dynamic={sample}")]
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let c = catcher::case::load(Path::new("studies/cases/ring-soft-mu035.toml"), &o).unwrap();
+    let direct = catcher::sim::simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {}).summary;
+    assert_eq!(baseline[1].metrics.get(Metric::PeakContactForceN), Some(direct.peak_contact_force_n));
+    // and differs from the sprung designs.
+    assert!(stored.iter().filter(|r| r.design.get("baseline") == Some(0.0)).all(|r| r.metrics.get(Metric::PeakContactForceN) != Some(direct.peak_contact_force_n)));
+    // Maps place it at `at`.
+    let out = catcher()
+        .args(["map", "base", "--x", "bearing.support.stiffness_n_per_m", "--y", "bearing.friction.mu_dynamic", "--out"])
+        .arg(dir.path().join("map"))
+        .arg("--db")
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.path().join("map/map.csv")).unwrap();
+    assert_eq!(csv.lines().filter(|l| l.starts_with("0,")).count(), 2, "{csv}");
+
+    let bad = text.replace("at = [0.0]", "at = [0.0, 1.0]");
+    std::fs::write(&study, bad).unwrap();
+    let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(dir.path().join("c.db")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("baseline[0] 'rigid mount'.at"), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::error::StudyError;
-use super::spec::{Doe, StudySpec, Variable};
+use super::spec::{BASELINE_KEY, Doe, StudySpec, Variable};
 
 /// Values of the varied case fields, by dotted path, in the study's order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -89,6 +89,19 @@ pub fn plan(spec: &StudySpec) -> Result<Plan, StudyError> {
             .iter()
             .map(|p| Assignment(spec.design.iter().zip(p).map(|(v, x)| (v.path.clone(), *x)).collect()))
             .collect(),
+    };
+    // Baselines follow the DOE; every design then carries the baseline key.
+    let designs = if spec.baseline.is_empty() {
+        designs
+    } else {
+        let tag = |mut a: Assignment, k: usize| {
+            a.0.push((BASELINE_KEY.to_string(), k as f64));
+            a
+        };
+        let baselines = spec.baseline.iter().enumerate().map(|(k, b)| {
+            tag(Assignment(spec.design.iter().zip(&b.at).map(|(v, x)| (v.path.clone(), *x)).collect()), k + 1)
+        });
+        designs.into_iter().map(|a| tag(a, 0)).chain(baselines).collect()
     };
     let samples = cartesian(&spec.uncertain, "uncertain")?;
     Ok(Plan { designs, samples })

@@ -12,7 +12,7 @@ use tokio::sync::mpsc;
 
 use super::error::StudyError;
 use super::expand::{Plan, plan};
-use super::spec::StudySpec;
+use super::spec::{BASELINE_KEY, StudySpec};
 use super::store::{RunEvent, RunOutcome, RunTask, Store};
 use crate::case::{Override, build_in, parse};
 use crate::sim::{DropStatus, history_table, simulate_drop};
@@ -48,6 +48,11 @@ impl LoadedStudy {
         // Fail early on a path that does not exist in the case or a value it rejects.
         if let (Some(d), Some(s)) = (study.plan.designs.first(), study.plan.samples.first()) {
             study.build_case(&RunTask { id: 0, design_index: 0, sample_index: 0, design: d.clone(), sample: s.clone() })?;
+            // And every baseline (the last designs).
+            let n = study.plan.designs.len();
+            for (k, d) in study.plan.designs[n - study.spec.baseline.len()..].iter().enumerate() {
+                study.build_case(&RunTask { id: 0, design_index: (n - study.spec.baseline.len() + k) as i64, sample_index: 0, design: d.clone(), sample: s.clone() })?;
+            }
         }
         Ok(study)
     }
@@ -67,7 +72,19 @@ impl LoadedStudy {
         if let Some(d) = self.spec.study.duration_s {
             o.push(Override::new("drop.duration_s", toml::Value::Float(d)));
         }
-        for (path, v) in task.design.0.iter().chain(&task.sample.0) {
+        // A baseline's design values only place it in tables and maps; its `set` makes the case.
+        let baseline = task.design.get(BASELINE_KEY).map_or(0, |k| k as usize);
+        if baseline > 0 {
+            let b = self.spec.baseline.get(baseline - 1).ok_or_else(|| StudyError::Query(format!("design has unknown baseline {baseline}")))?;
+            for s in &b.set {
+                o.push(s.parse()?);
+            }
+        } else {
+            for (path, v) in task.design.0.iter().filter(|(p, _)| p != BASELINE_KEY) {
+                o.push(Override::new(path, toml::Value::Float(*v)));
+            }
+        }
+        for (path, v) in &task.sample.0 {
             o.push(Override::new(path, toml::Value::Float(*v)));
         }
         Ok(o)

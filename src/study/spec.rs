@@ -29,7 +29,27 @@ pub struct StudySpec {
     pub constraint: Vec<Constraint>,
     /// Present for studies run by `catcher study optimize` instead of a DOE.
     pub optimizer: Option<OptimizerSpec>,
+    /// Reference designs outside the design variables' space (e.g. "no
+    /// O-ring"), run with every uncertain sample after the DOE's designs.
+    #[serde(default)]
+    pub baseline: Vec<Baseline>,
 }
+
+/// `[[baseline]]`: a design made by overriding the base case (`set`), not by
+/// the design variables, such as the bearing without its damper. `at` places
+/// it among the design points in tables and maps (one value per design
+/// variable, e.g. squeeze ratio 0 for "no O-ring"); those values are labels,
+/// not applied to the case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Baseline {
+    pub label: String,
+    pub set: Vec<String>,
+    pub at: Vec<f64>,
+}
+
+/// Design-point key of a baseline: 0 for the DOE's designs, k for the k-th baseline.
+pub const BASELINE_KEY: &str = "baseline";
 
 /// `[optimizer]`: how `catcher study optimize` searches the design variables'
 /// `[min, max]` boxes. Objectives, constraints, uncertain parameters and the
@@ -272,6 +292,21 @@ impl StudySpec {
         }
         self.goals()?;
         self.limits()?;
+        for (i, b) in self.baseline.iter().enumerate() {
+            let f = format!("baseline[{i}] '{}'", b.label);
+            if b.at.len() != self.design.len() || b.at.iter().any(|v| !v.is_finite()) {
+                return Err(StudyError::invalid(
+                    format!("{f}.at"),
+                    format!("needs one finite value per design variable ({}), got {:?}", self.design.len(), b.at),
+                ));
+            }
+            if b.set.is_empty() {
+                return Err(StudyError::invalid(format!("{f}.set"), "a baseline overrides the base case: give at least one \"path=value\""));
+            }
+            if self.optimizer.is_some() {
+                return Err(StudyError::invalid(f, "baselines belong to grid studies, not to optimised ones"));
+            }
+        }
         if let Some(o) = &self.optimizer {
             self.validate_optimizer(o)?;
         }
