@@ -9,7 +9,7 @@ use catcher::sim::{DropStatus, DropSystem, Integrator};
 
 #[test]
 fn at_rest_the_balls_carry_the_bearing_load_and_the_bottom_ball_carries_most() {
-    let o: Vec<Override> = ["drop.speed_rpm=0", "rotor.damping.zeta=0.02"].iter().map(|s| s.parse().unwrap()).collect();
+    let o: Vec<Override> = ["drop.speed_rpm=0", "amb.0.c_ns_per_m=2e4", "amb.1.c_ns_per_m=2e4"].iter().map(|s| s.parse().unwrap()).collect();
     let c = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &o).unwrap();
     let sys = DropSystem::new(c.model.clone(), c.settings.modal_cutoff_hz);
     let Integrator::Dopri5(d) = c.settings.integrator else { panic!() };
@@ -44,33 +44,106 @@ fn at_rest_the_balls_carry_the_bearing_load_and_the_bottom_ball_carries_most() {
     }
 }
 
+/// Complete elliptic integrals K(e), E(e) of modulus e by the arithmetic–geometric mean.
+fn elliptic(e: f64) -> (f64, f64) {
+    let (mut a, mut g, mut sum, mut p) = (1.0_f64, (1.0 - e * e).sqrt(), 0.5 * e * e, 0.5);
+    for _ in 0..30 {
+        let c = 0.5 * (a - g);
+        let (a1, g1) = (0.5 * (a + g), (a * g).sqrt());
+        p *= 2.0;
+        sum += p * c * c;
+        a = a1;
+        g = g1;
+    }
+    let k = std::f64::consts::PI / (2.0 * a);
+    (k, k * (1.0 - sum))
+}
+
+/// Hertz load–deflection constant K = Q/δ^1.5 of an elliptical contact with
+/// gap `h = A x² + B y²` (A < B), written from Johnson, *Contact Mechanics*,
+/// eqs. (3.64): `A = (p0 b/(E* a² e²))(K − E)`, `B = (p0 b/(E* a² e²))((a²/b²)E − K)`,
+/// `δ = (p0 b/E*) K`, with `Q = (2/3)π a b p0` and `1/E* = 2(1 − ν²)/E` for two steel bodies.
+fn hertz_constant(a_curv: f64, b_curv: f64, e_mod: f64, nu: f64) -> f64 {
+    let e_star = e_mod / (2.0 * (1.0 - nu * nu));
+    // B/A = ((1/(1 − e²))E − K)/(K − E) rises with e: bisect on e.
+    let ratio = |e: f64| {
+        let (k, ee) = elliptic(e);
+        (ee / (1.0 - e * e) - k) / (k - ee)
+    };
+    let (mut lo, mut hi) = (1e-6, 1.0 - 1e-15);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if ratio(mid) < b_curv / a_curv { lo = mid } else { hi = mid }
+    }
+    let e = 0.5 * (lo + hi);
+    let (k, ee) = elliptic(e);
+    let q = 1.0;
+    // A = 3Q(K − E)/(2π E* a³ e²) (with p0 = 3Q/(2πab)) gives a; then δ = 3Q K/(2π a E*).
+    let a = (3.0 * q * (k - ee) / (2.0 * std::f64::consts::PI * e_star * a_curv * e * e)).cbrt();
+    let delta = 3.0 * q * k / (2.0 * std::f64::consts::PI * a * e_star);
+    q / delta.powf(1.5)
+}
+
 #[test]
-fn cage_turns_at_the_rolling_speed() {
+fn ball_race_contact_constants_match_hertz_within_2_percent() {
+    let c = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &[]).unwrap();
+    let AuxBearing::Ball(b) = &c.model.bearings[0] else { panic!() };
+    let catcher::case::BearingSpec::Ball(spec) = &c.spec.bearing[0] else { panic!() };
+    let (r, dm, d) = (b.ball_diameter / 2.0, b.pitch_diameter, b.ball_diameter);
+    // Inner: ball on the convex raceway (d_m − D)/2 along rolling, in the concave groove f_i D across.
+    let inner = hertz_constant(0.5 * (1.0 / r - 1.0 / (spec.f_inner * d)), 0.5 * (1.0 / r + 2.0 / (dm - d)), spec.e_pa, spec.nu);
+    // Outer: concave raceway (d_m + D)/2 along rolling, concave groove f_o D across.
+    let outer = hertz_constant(0.5 * (1.0 / r - 1.0 / (spec.f_outer * d)), 0.5 * (1.0 / r - 2.0 / (dm + d)), spec.e_pa, spec.nu);
+    eprintln!("k_i {:.4e} (Hertz {inner:.4e}), k_e {:.4e} (Hertz {outer:.4e})", b.inner_contact.stiffness, b.outer_contact.stiffness);
+    assert!((b.inner_contact.stiffness / inner - 1.0).abs() < 0.02, "{:.4e} vs {inner:.4e}", b.inner_contact.stiffness);
+    assert!((b.outer_contact.stiffness / outer - 1.0).abs() < 0.02, "{:.4e} vs {outer:.4e}", b.outer_contact.stiffness);
+    // A sphere on a flat (e → 0) is Hertz's Q = (4/3) E* √R δ^1.5.
+    let sphere = hertz_constant(0.5 / 0.01, 0.5 / 0.01 * (1.0 + 1e-9), 2.08e11, 0.3);
+    let closed = 4.0 / 3.0 * 2.08e11 / (2.0 * (1.0 - 0.09)) * 0.01_f64.sqrt();
+    assert!((sphere / closed - 1.0).abs() < 1e-4, "{sphere} vs {closed}");
+}
+
+#[test]
+fn cage_turns_at_the_rolling_speed_and_the_race_drives_the_balls_and_cage_inertia() {
     let c = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &[]).unwrap();
     let AuxBearing::Ball(b) = &c.model.bearings[0] else { panic!() };
     // Rolling without slip: the ball centre moves at the mean of the two race
     // surface speeds at its contacts, ω_i (d_m − D)/2 and 0 (outer race fixed).
     let omega_i = 2000.0;
-    let centre_speed = 0.5 * (omega_i * (b.pitch_diameter - b.ball_diameter) / 2.0 + 0.0);
-    assert!((b.cage_speed(omega_i) - centre_speed / (b.pitch_diameter / 2.0)).abs() < 1e-9);
-    assert!((b.cage_speed(omega_i) / omega_i - 0.5 * (1.0 - 19.05 / 110.0)).abs() < 1e-12);
-    // Masses and Hertz constants come from the geometry: inner race 0.254 kg.
+    let (ri, r) = ((b.pitch_diameter - b.ball_diameter) / 2.0, b.ball_diameter / 2.0);
+    let centre_speed = 0.5 * (omega_i * ri + 0.0);
+    let omega_c = b.cage_speed(omega_i);
+    assert!((omega_c - centre_speed / (b.pitch_diameter / 2.0)).abs() < 1e-9);
+    assert!((omega_c / omega_i - 0.5 * (1.0 - 19.05 / 110.0)).abs() < 1e-12);
     assert!((b.inner_race_mass - 0.254).abs() < 0.002, "{}", b.inner_race_mass);
-    // Load–deflection constants of order Harris's (209 bearing, D = 12.7 mm: K ≈ 1.7e10 N/m^1.5, ∝ √D).
-    for k in [b.inner_contact.stiffness, b.outer_contact.stiffness] {
-        assert!(k > 1e10 && k < 5e10, "{k:e}");
-    }
+    // Kinetic energy of the parts at these speeds: each ball rolls on the inner
+    // raceway without slip, so relative to the cage its surface speed
+    // (ω_i − ω_c) R_i equals its spin ω_b r.
+    let omega_b = (omega_i - omega_c) * ri / r;
+    let z = b.n_balls as f64;
+    let energy = 0.5 * b.inner_race_spin_inertia * omega_i * omega_i
+        + 0.5 * b.cage_mass * (b.pitch_diameter / 2.0).powi(2) * omega_c * omega_c
+        + z * 0.5 * b.ball_mass * (omega_c * b.pitch_diameter / 2.0).powi(2)
+        + z * 0.5 * (0.4 * b.ball_mass * r * r) * omega_b * omega_b;
+    let j_eq = 2.0 * energy / (omega_i * omega_i);
+    assert!((b.race_spin_inertia / j_eq - 1.0).abs() < 1e-9, "{} vs {j_eq}", b.race_spin_inertia);
+    // The balls and cage add about half again to the ring's own inertia.
+    assert!(b.race_spin_inertia > 1.4 * b.inner_race_spin_inertia);
 }
 
 #[test]
-fn section_2_5_drop_whirls_backwards_and_spins_the_inner_race_up() {
+fn section_2_5_drop_whirls_backwards_and_spins_the_inner_race_up_as_in_fig_18() {
     let o: Override = "drop.duration_s=0.1".parse().unwrap();
     let c = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &[o]).unwrap();
     let r = catcher::sim::simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
     assert_eq!(r.summary.status, DropStatus::Completed);
     assert!(r.summary.backward_whirl);
     let spin_up = r.summary.race_spin_up_time_s.expect("the inner race spins up");
-    assert!(spin_up > 0.01 && spin_up < 0.1, "{spin_up}");
+    // Fig. 18: the ABIR reaches the rotor's speed after 0.0461 s.
+    assert!((spin_up / 0.0461 - 1.0).abs() < 0.15, "{spin_up}");
+    // Once spun up, the race turns slightly slower than the shaft (Fig. 18): its bore is larger.
+    let last = r.history.last().unwrap().contact[0];
+    assert!(last.race_speed > 0.0 && last.race_surface_speed < last.shaft_surface_speed * 1.05);
 }
 
 #[test]
@@ -87,10 +160,13 @@ fn zero_speed_stiffness_matches_the_zero_clearance_load_zone_closed_form() {
         let k = catcher::analysis::radial_stiffness(b, 0.0, f);
         assert!((k / closed - 1.0).abs() < 0.05, "F = {f}: {k:.4e} vs {closed:.4e}");
     }
-    // Centrifugal ball loads change the stiffness with speed (Fig. 14).
+    // Centrifugal ball loads stiffen the bearing with speed (Fig. 14): each ball
+    // is pressed onto the outer race by m_b (d_m/2) ω_c² (≈ 1 kN at 20,000 rpm),
+    // which stiffens the outer contacts (Hertz stiffness grows as Q^(1/3)) of
+    // the balls in series with the loaded inner contacts.
     let k0 = catcher::analysis::radial_stiffness(b, 0.0, 500.0);
     let k20 = catcher::analysis::radial_stiffness(b, 20_000.0 * std::f64::consts::PI / 30.0, 500.0);
-    assert!((k20 / k0 - 1.0).abs() > 0.05);
+    assert!(k20 > 1.1 * k0, "{k20:.4e} vs {k0:.4e}");
 }
 
 fn ball_bearings(sets: &[&str]) -> Result<Vec<catcher::model::bearing::BallBearing>, String> {

@@ -20,7 +20,8 @@ fn peak_force(c: &BuiltCase) -> f64 {
 
 #[test]
 fn at_zero_speed_the_rotor_settles_on_the_abs_and_they_carry_its_weight() {
-    let c = case("ring-fixed-mu035", &["drop.speed_rpm=0", "drop.duration_s=0.6", "rotor.damping.zeta=0.02"]);
+    // The AMBs act as dashpots (2e4 N·s/m) so the rotor settles: the shaft's own damping no longer damps its rigid-body motion.
+    let c = case("ring-fixed-mu035", &["drop.speed_rpm=0", "drop.duration_s=0.6", "amb.0.c_ns_per_m=2e4", "amb.1.c_ns_per_m=2e4"]);
     let weight = c.model.rotor.total_mass() * c.model.gravity;
     let r = simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
     assert_eq!(r.summary.status, DropStatus::Completed);

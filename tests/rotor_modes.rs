@@ -72,3 +72,47 @@ fn reference_rotor_first_critical_speed_is_near_11690_rpm_on_soft_supports() {
     let first = crit[0] / rpm;
     assert!((first / 11_690.0 - 1.0).abs() < 0.01, "first critical speed {first:.0} rpm");
 }
+
+/// Simply supported Timoshenko beam, mode n (k = nπ/L): with w = W sin kx and
+/// ψ = Ψ cos kx, Timoshenko's equations `κGA(w'' − ψ') + ρAω²w = 0`,
+/// `EIψ'' + κGA(w' − ψ) + ρIω²ψ = 0` give
+/// `(ρAω² − κGAk²)(ρIω² − EIk² − κGA) − (κGAk)² = 0`; the flexural frequency is
+/// the lower root in ω².
+fn timoshenko_simply_supported(length: f64, diameter: f64, kappa: f64, n: usize) -> f64 {
+    let m = Material::steel();
+    let (e, rho) = (m.youngs_modulus, m.density);
+    let g = e / (2.0 * (1.0 + m.poisson_ratio));
+    let area = std::f64::consts::PI * diameter * diameter / 4.0;
+    let i = area * diameter * diameter / 16.0;
+    let k = n as f64 * std::f64::consts::PI / length;
+    let s = kappa * g * area;
+    // a ω⁴ + b ω² + c = 0 in ω².
+    let a = rho * area * rho * i;
+    let b = -(rho * area * (e * i * k * k + s) + s * k * k * rho * i);
+    let c = s * k * k * (e * i * k * k + s) - (s * k) * (s * k);
+    let w2 = (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
+    w2.sqrt() / (2.0 * std::f64::consts::PI)
+}
+
+#[test]
+fn thick_simply_supported_beam_matches_the_timoshenko_closed_form_within_1_percent() {
+    // L/d = 5: shear and rotary inertia lower mode 3 by about a third against
+    // Euler–Bernoulli, so the closed form can tell them apart.
+    let (l, d, kappa) = (1.0, 0.2, 0.886);
+    let mut rotor = uniform_beam(l, d, 40);
+    for e in &mut rotor.elements {
+        e.shear_coefficient = Some(kappa);
+    }
+    // Pinned ends: lateral springs far stiffer than the beam (k L³/EI ≈ 1e6).
+    rotor.supports = [0, 40]
+        .iter()
+        .map(|&node| catcher::model::rotor::LinearSupport { node, stiffness: 1e15, damping: 0.0 })
+        .collect();
+    let fe = bending_frequencies(&rotor);
+    for n in 1..=3 {
+        let closed = timoshenko_simply_supported(l, d, kappa, n);
+        let err = fe[n - 1] / closed - 1.0;
+        eprintln!("simply supported mode {n}: FE {:.2} Hz, Timoshenko {closed:.2} Hz ({:+.3} %)", fe[n - 1], 100.0 * err);
+        assert!(err.abs() < 0.01, "mode {n}: FE {:.2} Hz vs {closed:.2} Hz", fe[n - 1]);
+    }
+}

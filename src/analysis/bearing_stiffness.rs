@@ -15,15 +15,14 @@ use crate::model::bearing::BallBearing;
 /// cage offset `phase`.
 fn ball_force(b: &BallBearing, u_z: f64, omega: f64, phase: f64) -> f64 {
     let omega_c = b.cage_speed(omega);
-    let qd = 0.25 * b.diametral_clearance;
-    let q = |k: f64, d: f64| if d > 0.0 { k * d * d.sqrt() } else { 0.0 };
+    let loads = |u_r: f64, r: f64| b.race_loads(u_r, r, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0));
     let mut fz = 0.0;
     for j in 0..b.n_balls {
         let angle = phase + 2.0 * std::f64::consts::PI * j as f64 / b.n_balls as f64;
         let u_r = u_z * angle.sin();
         let g = |r: f64| {
-            q(b.inner_contact.stiffness, u_r - r - qd) - q(b.outer_contact.stiffness, r - qd)
-                + b.ball_mass * (0.5 * b.pitch_diameter + r) * omega_c * omega_c
+            let (qi, qe) = loads(u_r, r);
+            qi - qe + b.ball_mass * (0.5 * b.pitch_diameter + r) * omega_c * omega_c
         };
         let (mut lo, mut hi) = (-1e-3, 1e-3);
         for _ in 0..80 {
@@ -31,7 +30,7 @@ fn ball_force(b: &BallBearing, u_z: f64, omega: f64, phase: f64) -> f64 {
             if g(mid) > 0.0 { lo = mid } else { hi = mid }
         }
         let r = 0.5 * (lo + hi);
-        fz -= q(b.inner_contact.stiffness, u_r - r - qd) * angle.sin();
+        fz -= loads(u_r, r).0 * angle.sin();
     }
     fz
 }

@@ -106,7 +106,7 @@ impl LinearRotor {
         let m = rotor.matrices();
         let (ks, cs) = rotor.support_matrices();
         let k = &m.stiffness + ks;
-        let c = &m.mass * rotor.damping.alpha_m + &m.stiffness * rotor.damping.alpha_k + cs;
+        let c = rotor.damping.elastic_matrix(&m.mass, &m.stiffness) + cs;
         let lu = m.mass.clone().lu();
         Self {
             m_inv_k: lu.solve(&k).expect("rotor mass matrix must be invertible"),

@@ -375,6 +375,10 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
     let shaft = rotor.elements[at.min(n_nodes - 2)].material;
     let ball_mass = material.density * pi * d.powi(3) / 6.0;
     let outer_race_mass = ring(outer_diameter, outer_raceway);
+    let cage_mass = match b.cage_mass_kg {
+        Some(m) => non_negative(&f("cage_mass_kg"), m)?,
+        None => 0.1 * g.n_balls as f64 * ball_mass,
+    };
     let th = &b.thermal;
     let thermal = if th.enabled {
         let housing_d = th.housing_diameter_mm.map_or(outer_diameter + 0.040, |v| v * MM);
@@ -408,13 +412,14 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
             h_housing: positive(&f("thermal.h_housing_w_per_m2_k"), th.h_housing_w_per_m2_k)?,
             h_shaft: positive(&f("thermal.h_shaft_w_per_m2_k"), th.h_shaft_w_per_m2_k)?,
             capacities,
+            specific_heat: cp,
             expansion: non_negative(&f("thermal.expansion_per_k"), th.expansion_per_k)?,
             poisson: material.poisson_ratio,
         }))
     } else {
         None
     };
-    Ok(BallBearing {
+    let mut bearing = BallBearing {
         thermal,
         name: b.name.clone(),
         node: at,
@@ -437,6 +442,8 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
         ball_mass,
         inner_race_mass,
         inner_race_spin_inertia,
+        cage_mass,
+        race_spin_inertia: 0.0,
         outer_race_mass,
         drag: build_drag(b.drag.as_ref(), &f, Some(g.pitch_diameter_mm))?,
         support: build_support(&b.support, &f, base_dir)?,
@@ -452,15 +459,18 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
                 endurance_limit_pa: fs.sn_endurance_limit_pa,
             };
             curve.validate().map_err(|m| CaseError::invalid(f("fatigue"), m))?;
+            let calibrated_coefficient_pa =
+                fs.calibrated_sn_coefficient_pa.map(|c| positive(&f("fatigue.calibrated_sn_coefficient_pa"), c)).transpose()?;
             FatigueSettings {
                 n_segments: fs.n_segments,
-                sn_coefficient_pa: fs.sn_coefficient_pa,
-                sn_exponent: fs.sn_exponent,
-                sn_endurance_limit_pa: fs.sn_endurance_limit_pa,
+                curve,
+                calibrated_coefficient_pa,
                 surface_friction: non_negative(&f("fatigue.surface_friction"), fs.surface_friction)?,
             }
         },
-    })
+    };
+    bearing.race_spin_inertia = bearing.equivalent_spin_inertia();
+    Ok(bearing)
 }
 
 fn build_rotor(r: &RotorSpec) -> Result<Rotor, CaseError> {

@@ -181,6 +181,8 @@ pub struct BallSpec {
     /// Ball–race contact damping β of eqs. (13)–(14), s/m.
     #[serde(default = "default_contact_damping")]
     pub ball_contact_damping_s_per_m: f64,
+    /// Cage mass, kg; default 10 % of the ball set's mass (docs/assumptions.md).
+    pub cage_mass_kg: Option<f64>,
     pub friction: FrictionSpec,
     pub drag: Option<DragSpec>,
     pub support: SupportSpec,
@@ -261,12 +263,16 @@ pub struct FatigueSpec {
     /// Circumferential segments of the inner race (eq. 41); default 100 (Table 2).
     #[serde(default = "default_segments")]
     pub n_segments: usize,
-    /// Shear S–N curve τ_a = τ_f' (2N)^b: τ_f', Pa; default 1.73e9 (docs/assumptions.md).
+    /// Shear S–N curve τ_a = τ_f' (2N)^b: τ_f', Pa; default 2.58e9, the
+    /// published AISI 52100 torsion curve (`ShearSnCurve::bearing_steel`, docs/assumptions.md).
     #[serde(default = "default_sn_coefficient")]
     pub sn_coefficient_pa: f64,
-    /// Basquin exponent b; default −0.09.
+    /// Basquin exponent b; default −1/10.1.
     #[serde(default = "default_sn_exponent")]
     pub sn_exponent: f64,
+    /// A calibrated τ_f', Pa (same exponent), from `catcher calibrate-life`;
+    /// its life is reported as `fatigue_life_drops_calibrated` beside the uncalibrated one.
+    pub calibrated_sn_coefficient_pa: Option<f64>,
     /// Shear endurance limit, Pa; default 0 (none).
     #[serde(default)]
     pub sn_endurance_limit_pa: f64,
@@ -282,6 +288,7 @@ impl Default for FatigueSpec {
             sn_coefficient_pa: default_sn_coefficient(),
             sn_exponent: default_sn_exponent(),
             sn_endurance_limit_pa: 0.0,
+            calibrated_sn_coefficient_pa: None,
             surface_friction: default_surface_friction(),
         }
     }

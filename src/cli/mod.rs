@@ -10,6 +10,7 @@ mod optimize;
 mod rainflow;
 mod simulate;
 mod study;
+mod thermal_network;
 
 use std::path::PathBuf;
 
@@ -45,6 +46,8 @@ pub enum Command {
     CalibrateLife(calibrate::Args),
     /// Linearised radial stiffness of the case's ball bearings vs speed (Fig. 14).
     BearingStiffness(bearing_stiffness::Args),
+    /// Every resistance and thermal capacity of each ball AB's thermal network (Table 1).
+    ThermalNetwork(thermal_network::Args),
     /// Fit a stable, passive rational model to O-ring stiffness data.
     FitOring(fit_oring::Args),
     /// Write the illustrative (synthetic) O-ring data sets.
@@ -85,6 +88,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Rainflow(a) => rainflow::run(a),
         Command::CalibrateLife(a) => calibrate::run(a),
         Command::BearingStiffness(a) => bearing_stiffness::run(a),
+        Command::ThermalNetwork(a) => thermal_network::run(a),
         Command::FitOring(a) => fit_oring::run(a),
         Command::OringSynthetic(a) => fit_oring::synthetic(a),
     }

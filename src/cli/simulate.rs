@@ -64,11 +64,21 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         );
     }
     if let Some(life) = s.fatigue_life_drops {
+        let calibrated = s.fatigue_life_drops_calibrated.map_or(String::new(), |c| format!("; calibrated S–N curve: {c:.4e} drops"));
         println!(
-            "  fatigue life {:.4e} drops (max sub-surface shear {:.0} MPa)",
+            "  fatigue life {:.4e} drops of {} s, published S–N curve{calibrated} (max sub-surface shear {:.0} MPa)",
             life,
+            s.drop_duration_s,
             s.max_subsurface_shear_pa.unwrap_or(0.0) * 1e-6
         );
+    }
+    for b in &s.bearings {
+        if let Some(rise) = b.max_temperature_rise_k {
+            println!(
+                "  bearing {:<8} heat: shaft sliding {:.1} J, load drag {:.1} J, viscous drag {:.1} J; max temperature rise {:.2} K",
+                b.name, b.friction_energy_j, b.load_drag_energy_j, b.viscous_drag_energy_j, rise
+            );
+        }
     }
     println!("  max deflection ratio {:.3}, final rotor speed {:.0} rpm", s.max_deflection_ratio, s.final_rotor_speed_rpm);
     println!("  results in {}", a.out.display());

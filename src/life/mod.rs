@@ -10,5 +10,5 @@ mod sn_curve;
 pub use crate::model::contact::{HertzPoint, PointContact, orthogonal_shear_ratio};
 pub use miner::{Damage, miner_damage};
 pub use rainflow::{Cycle, RainflowCounter, rainflow, turning_points};
-pub use segment_damage::{DamageReport, DamageTracker, damage_tracker};
+pub use segment_damage::{DamageReport, DamageTracker, InnerRaceDamage, damage_tracker};
 pub use sn_curve::ShearSnCurve;

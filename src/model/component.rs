@@ -45,8 +45,12 @@ pub struct ContactReport {
     pub race_surface_speed: f64,
     /// Slip velocity of the shaft surface over the race at the contact, m/s.
     pub slip_velocity: f64,
-    /// Frictional power dissipated at the contact, W (eq. 32).
+    /// Frictional power dissipated at the contact, W (eq. 32, H_s).
     pub friction_power: f64,
+    /// Power of the race's load drag torque, W (eqs. 29–30, H_p).
+    pub load_drag_power: f64,
+    /// Power of the race's viscous drag torque, W (eq. 31, H_v).
+    pub viscous_drag_power: f64,
     /// Temperature rises of the thermal network's nodes, K (shaft, inner race,
     /// balls, outer race, housing), for bearings that model heat.
     pub temperature_rises: Option<[f64; 5]>,

@@ -105,6 +105,8 @@ struct BearingTrack {
     max_whirl_hz: f64,
     friction_energy: f64,
     last_friction_power: f64,
+    drag_energy: [f64; 2],
+    last_drag_power: [f64; 2],
     sample_position: [f64; 2],
     max_temperature_rise: Option<f64>,
     /// Orbit angle turned in each of the last samples, and whether the shaft touched then.
@@ -129,6 +131,8 @@ struct Recorder<'a> {
     diverged: Option<String>,
     progress: &'a mut dyn FnMut(f64),
     steps: u64,
+    /// Requested span of the drop, s.
+    duration: f64,
 }
 
 impl<'a> Recorder<'a> {
@@ -164,6 +168,8 @@ impl<'a> Recorder<'a> {
                 max_whirl_hz: 0.0,
                 friction_energy: 0.0,
                 last_friction_power: 0.0,
+                drag_energy: [0.0; 2],
+                last_drag_power: [0.0; 2],
                 sample_position: [0.0, 0.0],
                 max_temperature_rise: None,
                 window: Default::default(),
@@ -183,6 +189,7 @@ impl<'a> Recorder<'a> {
             diverged: None,
             progress,
             steps: 0,
+            duration: settings.duration,
         }
     }
 
@@ -215,7 +222,12 @@ impl<'a> Recorder<'a> {
             }
             track.friction_energy += 0.5 * (track.last_friction_power + report.friction_power) * (t - t0);
             track.last_friction_power = report.friction_power;
-            track.whirl.update(t, port.position, report.penetration > -CONTACT_BAND * c);
+            let drag_power = [report.load_drag_power, report.viscous_drag_power];
+            for k in 0..2 {
+                track.drag_energy[k] += 0.5 * (track.last_drag_power[k] + drag_power[k]) * (t - t0);
+            }
+            track.last_drag_power = drag_power;
+            track.whirl.update(t, port.position, report.penetration > -CONTACT_BAND * c, report.normal_force);
             if report.penetration > c {
                 self.diverged = Some(format!(
                     "bearing '{}': shaft penetrated the race by {:.3e} m, more than the clearance",
@@ -312,15 +324,20 @@ impl<'a> Recorder<'a> {
                 first_contact_time_s: track.first_contact,
                 backward_whirl: track.whirl.occurred(),
                 backward_whirl_duration_s: track.whirl.duration,
+                whirl_mean_contact_force_n: track.whirl.mean_force(),
                 min_whirl_frequency_hz: track.min_whirl_hz,
                 max_whirl_frequency_hz: track.max_whirl_hz,
                 race_spin_up_time_s: track.spin_up,
                 final_race_speed_rpm: report.race_speed * RAD_S_TO_RPM,
                 friction_energy_j: track.friction_energy,
+                load_drag_energy_j: track.drag_energy[0],
+                viscous_drag_energy_j: track.drag_energy[1],
                 fatigue_life_drops: damage[i].as_ref().map(|d| d.fatigue_life_drops),
+                fatigue_life_drops_calibrated: damage[i].as_ref().and_then(|d| d.fatigue_life_drops_calibrated),
                 worst_segment: damage[i].as_ref().map(|d| d.worst_segment),
                 max_subsurface_shear_pa: damage[i].as_ref().map(|d| d.max_subsurface_shear_pa),
                 max_temperature_rise_k: track.max_temperature_rise,
+                final_temperature_rises_k: report.temperature_rises,
             });
         }
         let ambs: Vec<AmbSummary> = sys
@@ -350,12 +367,15 @@ impl<'a> Recorder<'a> {
             max_deflection_ratio: ambs.iter().map(|a| a.max_deflection_ratio).fold(f64::NEG_INFINITY, f64::max),
             backward_whirl: bearings.iter().any(|b| b.backward_whirl),
             backward_whirl_duration_s: fold(&|b| b.backward_whirl_duration_s, 0.0, f64::max),
+            whirl_mean_contact_force_n: fold(&|b| b.whirl_mean_contact_force_n, 0.0, f64::max),
             min_whirl_frequency_hz: fold(&|b| b.min_whirl_frequency_hz, 0.0, f64::min),
             race_spin_up_time_s: bearings
                 .iter()
                 .map(|b| b.race_spin_up_time_s)
                 .try_fold(0.0_f64, |acc, t| t.map(|t| acc.max(t))),
+            drop_duration_s: self.duration,
             fatigue_life_drops: bearings.iter().filter_map(|b| b.fatigue_life_drops).reduce(f64::min),
+            fatigue_life_drops_calibrated: bearings.iter().filter_map(|b| b.fatigue_life_drops_calibrated).reduce(f64::min),
             max_subsurface_shear_pa: bearings.iter().filter_map(|b| b.max_subsurface_shear_pa).reduce(f64::max),
             max_temperature_rise_k: bearings.iter().filter_map(|b| b.max_temperature_rise_k).reduce(f64::max),
             simulated_time_s: stats.t_end,

@@ -8,7 +8,8 @@
 //! 2. **components** — each writes its state rates and returns its load on the rotor;
 //! 3. **spin** — friction torques slow the rotor, `J_p Ω̇ = Σ T` (eq. 21);
 //! 4. **external loads** — AMB forces of a partial drop, imbalance, gravity;
-//! 5. **rotor** — `η̈ = Φᵀ F − (α_M I + α_K Λ) η̇ − Ω Gₘ η̇ − Λ η` (eq. 28 in modal form).
+//! 5. **rotor** — `η̈ = Φᵀ F − C_m η̇ − Ω Gₘ η̇ − Λ η` (eq. 28 in modal form), with
+//!    `C_m = diag(α_M + α_K ω_j²)` on the elastic modes and 0 on the rigid-body modes.
 
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::AuxBearing;
@@ -194,9 +195,10 @@ impl DropSystem {
     }
 }
 
-/// Rayleigh damping in modal space is diagonal: `α_M + α_K ω_j²`.
+/// Rayleigh damping in modal space is diagonal: `α_M + α_K ω_j²` on the
+/// elastic modes, none on the rigid-body modes (`RayleighDamping::modal`).
 fn modal_damping(d: &RayleighDamping, basis: &ModalBasis) -> Vec<f64> {
-    basis.omega2.iter().map(|w2| d.alpha_m + d.alpha_k * w2).collect()
+    basis.omega2.iter().map(|&w2| d.modal(w2)).collect()
 }
 
 impl OdeSystem for DropSystem {

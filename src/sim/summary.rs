@@ -28,6 +28,8 @@ pub struct BearingSummary {
     pub backward_whirl: bool,
     /// Total duration of backward whirl, s.
     pub backward_whirl_duration_s: f64,
+    /// Mean normal contact force during backward whirl, N (0 without it).
+    pub whirl_mean_contact_force_n: f64,
     /// Most negative whirl frequency while in contact, Hz (eq. 113 averaged over
     /// `sim::WHIRL_WINDOW`, counted only when the shaft touched throughout it; negative = backward).
     pub min_whirl_frequency_hz: f64,
@@ -37,16 +39,25 @@ pub struct BearingSummary {
     /// shaft surface speed, s (none if it never does).
     pub race_spin_up_time_s: Option<f64>,
     pub final_race_speed_rpm: f64,
-    /// Friction energy dissipated at the shaft–race contact, J.
+    /// Friction energy dissipated at the shaft–race contact, J (eq. 32, H_s).
     pub friction_energy_j: f64,
-    /// Inner-race fatigue life, drops to failure (bearing types with a fatigue model).
+    /// Heat of the race's load and viscous drag torques, J (eqs. 29–31, H_p and H_v).
+    pub load_drag_energy_j: f64,
+    pub viscous_drag_energy_j: f64,
+    /// Inner-race fatigue life, drops to failure (bearing types with a fatigue
+    /// model), with the uncalibrated S–N curve; one drop = `drop_duration_s`.
     pub fatigue_life_drops: Option<f64>,
+    /// The same with the case's calibrated S–N coefficient, when it sets one.
+    pub fatigue_life_drops_calibrated: Option<f64>,
     /// Inner-race segment with the lowest life.
     pub worst_segment: Option<usize>,
     /// Largest orthogonal sub-surface shear stress τ0, Pa (eq. 37).
     pub max_subsurface_shear_pa: Option<f64>,
     /// Largest temperature rise of any thermal node, K (bearings that model heat).
     pub max_temperature_rise_k: Option<f64>,
+    /// Temperature rises at the end of the drop, K: shaft, inner race, balls,
+    /// outer race, housing.
+    pub final_temperature_rises_k: Option<[f64; 5]>,
 }
 
 /// Per magnetic bearing.
@@ -73,10 +84,17 @@ pub struct DropSummary {
     pub max_deflection_ratio: f64,
     pub backward_whirl: bool,
     pub backward_whirl_duration_s: f64,
+    /// Largest whirl-phase mean contact force over the bearings, N.
+    pub whirl_mean_contact_force_n: f64,
     pub min_whirl_frequency_hz: f64,
     pub race_spin_up_time_s: Option<f64>,
-    /// Lowest fatigue life over the bearings, drops to failure.
+    /// The span that makes one drop, s: the fall and the coast on the AB
+    /// (`drop.duration_s`); fatigue lives count drops of this length.
+    pub drop_duration_s: f64,
+    /// Lowest fatigue life over the bearings, drops to failure (uncalibrated S–N curve).
     pub fatigue_life_drops: Option<f64>,
+    /// Lowest calibrated fatigue life over the bearings, when a calibration is set.
+    pub fatigue_life_drops_calibrated: Option<f64>,
     pub max_subsurface_shear_pa: Option<f64>,
     /// Largest temperature rise over the bearings, K.
     pub max_temperature_rise_k: Option<f64>,

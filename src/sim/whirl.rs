@@ -38,6 +38,10 @@ pub struct BackwardWhirlDetector {
     pub duration: f64,
     /// Number of counted episodes.
     pub episodes: u32,
+    /// ∫ F_N dt over the counted episodes, N·s (their mean contact force is
+    /// `impulse / duration`).
+    pub impulse: f64,
+    last_sample: Option<(f64, f64)>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -45,6 +49,9 @@ struct Episode {
     start: f64,
     last_backward: f64,
     angle: f64,
+    /// ∫ F_N dt since `start`, and its value at `last_backward`.
+    impulse: f64,
+    impulse_at_last_backward: f64,
 }
 
 /// Fraction of the clearance within which the shaft counts as touching the race.
@@ -59,23 +66,33 @@ impl Default for BackwardWhirlDetector {
             episode: None,
             duration: 0.0,
             episodes: 0,
+            impulse: 0.0,
+            last_sample: None,
         }
     }
 }
 
 impl BackwardWhirlDetector {
-    /// Feeds the shaft position (relative to the housing centre) at time `t`.
-    pub fn update(&mut self, t: f64, position: [f64; 2], in_contact: bool) {
+    /// Feeds the shaft position (relative to the housing centre) and the
+    /// normal contact force at time `t`.
+    pub fn update(&mut self, t: f64, position: [f64; 2], in_contact: bool, normal_force: f64) {
         let turned = self.last_position.map_or(0.0, |p| turned_angle(p, position));
         self.last_position = Some(position);
+        let impulse = self.last_sample.map_or(0.0, |(t0, f0)| 0.5 * (f0 + normal_force) * (t - t0));
+        self.last_sample = Some((t, normal_force));
         if in_contact && turned < 0.0 {
-            let e = self.episode.get_or_insert(Episode { start: t, last_backward: t, angle: 0.0 });
+            let e = self.episode.get_or_insert(Episode { start: t, last_backward: t, angle: 0.0, impulse: 0.0, impulse_at_last_backward: 0.0 });
             e.angle += turned;
+            if e.start < t {
+                e.impulse += impulse;
+            }
             e.last_backward = t;
+            e.impulse_at_last_backward = e.impulse;
         } else if let Some(mut e) = self.episode {
             if in_contact {
                 e.angle += turned;
             }
+            e.impulse += impulse;
             self.episode = Some(e);
             if t - e.last_backward > self.hold {
                 self.close();
@@ -87,6 +104,7 @@ impl BackwardWhirlDetector {
         if let Some(e) = self.episode.take() {
             if e.angle <= -self.min_angle {
                 self.duration += e.last_backward - e.start;
+                self.impulse += e.impulse_at_last_backward;
                 self.episodes += 1;
             }
         }
@@ -101,6 +119,11 @@ impl BackwardWhirlDetector {
     pub fn occurred(&self) -> bool {
         self.episodes > 0
     }
+
+    /// Mean normal contact force over the counted episodes, N (0 without whirl).
+    pub fn mean_force(&self) -> f64 {
+        if self.duration > 0.0 { self.impulse / self.duration } else { 0.0 }
+    }
 }
 
 #[cfg(test)]
@@ -114,7 +137,7 @@ mod tests {
         let mut t = 0.0;
         while t <= t_end {
             let a = 2.0 * PI * f_hz * t;
-            d.update(t, [radius * a.cos(), radius * a.sin()], contact(t));
+            d.update(t, [radius * a.cos(), radius * a.sin()], contact(t), if contact(t) { 1000.0 + 500.0 * a.sin() } else { 0.0 });
             t += dt;
         }
         d.finish();
@@ -135,6 +158,8 @@ mod tests {
         let d = run(-200.0, 3e-4, |t| t > 0.01 && t < 0.05, 0.08);
         assert!(d.occurred());
         assert!((d.duration - 0.04).abs() < 1e-4, "{}", d.duration);
+        // The force 1000 + 500 sin(orbit angle) averages to 1000 N over whole turns.
+        assert!((d.mean_force() / 1000.0 - 1.0).abs() < 0.01, "{}", d.mean_force());
     }
 
     #[test]

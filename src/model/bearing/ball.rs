@@ -42,7 +42,14 @@ pub struct BallBearing {
     pub ball_contact_damping: f64,
     pub ball_mass: f64,
     pub inner_race_mass: f64,
+    /// Spin inertia of the inner race ring alone, kg·m².
     pub inner_race_spin_inertia: f64,
+    /// Cage mass, kg (its spin inertia is taken as m_c (d_m/2)²).
+    pub cage_mass: f64,
+    /// Inertia in the race's spin equation, kg·m²: the inner race plus the
+    /// balls and cage it drives, referred to the inner race by the rolling
+    /// kinematics ([`BallBearing::equivalent_spin_inertia`]).
+    pub race_spin_inertia: f64,
     pub outer_race_mass: f64,
     pub drag: DragTorque,
     pub support: Support,
@@ -58,10 +65,12 @@ pub struct BallBearing {
 pub struct FatigueSettings {
     /// Circumferential segments of the inner race, eq. (41).
     pub n_segments: usize,
-    /// Shear S–N curve `τ_a = τ_f' (2N)^b`: τ_f' (Pa), b, endurance limit (Pa).
-    pub sn_coefficient_pa: f64,
-    pub sn_exponent: f64,
-    pub sn_endurance_limit_pa: f64,
+    /// Shear S–N curve `τ_a = τ_f' (2N)^b` of the life every result reports
+    /// (default: the published bearing-steel curve, `ShearSnCurve::bearing_steel`).
+    pub curve: crate::life::ShearSnCurve,
+    /// A calibrated coefficient τ_f' (Pa, same exponent), when the case sets
+    /// one; its life is reported beside the uncalibrated one, never instead.
+    pub calibrated_coefficient_pa: Option<f64>,
     /// Ball–race friction coefficient of the surface shear, eq. (40).
     pub surface_friction: f64,
 }
@@ -80,6 +89,39 @@ impl BallBearing {
     /// Cage speed for inner-race speed ω_i (outer race fixed, α₀ = 0), rad/s.
     pub fn cage_speed(&self, inner_speed: f64) -> f64 {
         0.5 * inner_speed * (1.0 - self.ball_diameter / self.pitch_diameter)
+    }
+
+    /// Spin inertia of the inner race with the balls and cage it drives, kg·m².
+    ///
+    /// The cage turns at `ω_c = ω_i (1 − γ)/2` and each ball spins about its own
+    /// axis at `ω_b = ω_i (d_m/2D)(1 − γ²)` (γ = D/d_m, α₀ = 0, outer race
+    /// fixed, rolling without slip; Harris, *Rolling Bearing Analysis*, ch. 8).
+    /// Their kinetic energy is then `½ J_eq ω_i²` with
+    /// `J_eq = J_i + (J_cage + Z m_b (d_m/2)²)((1 − γ)/2)² + Z (2/5) m_b (D/2)² ((d_m/2D)(1 − γ²))²`
+    /// (Lagrange: a kinematically slaved body adds `J (dω/dω_i)²`).
+    pub fn equivalent_spin_inertia(&self) -> f64 {
+        let (d, dm, z) = (self.ball_diameter, self.pitch_diameter, self.n_balls as f64);
+        let gamma = d / dm;
+        let cage_ratio = 0.5 * (1.0 - gamma);
+        let ball_ratio = dm / (2.0 * d) * (1.0 - gamma * gamma);
+        let orbit = (self.cage_mass + z * self.ball_mass) * (0.5 * dm).powi(2);
+        let ball_spin = z * 0.4 * self.ball_mass * (0.5 * d).powi(2);
+        self.inner_race_spin_inertia + orbit * cage_ratio * cage_ratio + ball_spin * ball_ratio * ball_ratio
+    }
+
+    /// Loads (Q_i, Q_e) of one ball on the inner and outer race, N, eqs. (11)–(14)
+    /// with α₀ = 0: `δ_i = u_r − r − P_d/4 + ε_i + ε_b`, `δ_e = r − w_r − P_d/4 + ε_b − ε_e`,
+    /// for the inner and outer race displacements u_r, w_r along the ball's
+    /// direction, its radial position r (m), the growths (ε_i, ε_e, ε_b) of
+    /// eqs. (34)–(36) and the penetration rates (m/s) of the damping term.
+    #[inline]
+    pub fn race_loads(&self, u_r: f64, r: f64, w_r: f64, growth: (f64, f64, f64), rates: (f64, f64)) -> (f64, f64) {
+        let (eps_i, eps_e, eps_b) = growth;
+        let (qd, beta) = (0.25 * self.diametral_clearance, self.ball_contact_damping);
+        (
+            Self::hertz(self.inner_contact.stiffness, beta, u_r - r - qd + eps_i + eps_b, rates.0),
+            Self::hertz(self.outer_contact.stiffness, beta, r - w_r - qd + eps_b - eps_e, rates.1),
+        )
     }
 
     fn hertz(stiffness: f64, damping: f64, delta: f64, rate: f64) -> f64 {
@@ -117,7 +159,6 @@ impl BallBearing {
         let (ui, vi, wo, omega_c) = ([x[0], x[1]], [x[2], x[3]], [x[6], x[7]], self.cage_speed(x[4]));
         let theta_c = x[10];
         let pitch = 2.0 * std::f64::consts::PI / self.n_balls as f64;
-        let (qd, beta) = (0.25 * self.diametral_clearance, self.ball_contact_damping);
         for j in 0..self.n_balls {
             let angle = theta_c + pitch * j as f64;
             let (s, c) = angle.sin_cos();
@@ -129,8 +170,7 @@ impl BallBearing {
             let u_rate = vi[0] * e[0] + vi[1] * e[1] + omega_c * (ui[0] * t[0] + ui[1] * t[1]);
             let w_r = wo[0] * e[0] + wo[1] * e[1];
             let w_rate = x[8] * e[0] + x[9] * e[1] + omega_c * (wo[0] * t[0] + wo[1] * t[1]);
-            let inner = Self::hertz(self.inner_contact.stiffness, beta, u_r - r - qd + eps_i + eps_b, u_rate - r_dot);
-            let outer = Self::hertz(self.outer_contact.stiffness, beta, r - w_r - qd + eps_b - eps_e, r_dot - w_rate);
+            let (inner, outer) = self.race_loads(u_r, r, w_r, (eps_i, eps_e, eps_b), (u_rate - r_dot, r_dot - w_rate));
             each(j, e, BallLoad { angle, inner, outer }, omega_c);
         }
     }
@@ -197,13 +237,14 @@ impl Component for BallBearing {
         dx[1] = x[3];
         dx[2] = (f_inner[0] - on_shaft[0]) / self.inner_race_mass;
         dx[3] = (f_inner[1] - on_shaft[1]) / self.inner_race_mass - self.gravity;
-        let drag = self.drag.torque(x[4], s.normal_force);
-        let torque = self.shaft.race_radius() * s.friction_force + drag;
-        dx[4] = torque / self.inner_race_spin_inertia;
-        // Heat, eqs. (29)–(32): bearing losses shared by the ball contacts
-        // (¼ inner race, ½ balls, ¼ outer race), shaft sliding shared by shaft and inner race.
+        let (load_drag, viscous_drag) = self.drag.torques(x[4], s.normal_force);
+        let torque = self.shaft.race_radius() * s.friction_force + load_drag + viscous_drag;
+        dx[4] = torque / self.race_spin_inertia;
+        // Heat, eqs. (29)–(32): bearing losses H_p + H_v shared by the ball contacts
+        // (¼ inner race, ½ balls, ¼ outer race), shaft sliding H_s shared by shaft and inner race.
         if let Some(t) = &self.thermal {
-            let (bearing_loss, sliding) = ((drag * x[4]).abs(), (s.friction_force * s.slip).abs());
+            let bearing_loss = ((load_drag + viscous_drag) * x[4]).abs();
+            let sliding = (s.friction_force * s.slip).abs();
             let heat = [0.5 * sliding, 0.5 * sliding + 0.25 * bearing_loss, 0.5 * bearing_loss, 0.25 * bearing_loss, 0.0];
             let o = self.thermal_offset();
             t.rates(&x[o..o + 5], &heat, &mut dx[o..o + 5]);
@@ -224,14 +265,16 @@ impl Component for BallBearing {
     }
 
     fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport {
-        self.shaft.report(port, &RaceMotion::from_states(x), self.temperature_rises(x))
+        let mut r = self.shaft.report(port, &RaceMotion::from_states(x), self.temperature_rises(x));
+        (r.load_drag_power, r.viscous_drag_power) = self.drag.losses(x[4], r.normal_force);
+        r
     }
 
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64 {
         let s = self.shaft.evaluate(port, &RaceMotion::from_states(x));
         let n = self.thermal_offset() + self.n_thermal();
         let mut e = 0.5 * self.inner_race_mass * (x[2] * x[2] + x[3] * x[3])
-            + 0.5 * self.inner_race_spin_inertia * x[4] * x[4]
+            + 0.5 * self.race_spin_inertia * x[4] * x[4]
             + 0.5 * self.outer_race_mass * (x[8] * x[8] + x[9] * x[9])
             + self.gravity * (self.inner_race_mass * x[1] + self.outer_race_mass * x[7])
             + self.shaft.contact.potential_energy(s.penetration)

@@ -46,7 +46,23 @@ impl DragTorque {
 
     /// Signed torque on the ring (opposing ω), N·m.
     pub fn torque(&self, omega: f64, radial_load: f64) -> f64 {
-        -(omega / SIGN_SPEED).tanh() * (self.viscous(omega) + self.load(radial_load))
+        let (load, viscous) = self.torques(omega, radial_load);
+        load + viscous
+    }
+
+    /// Signed load and viscous torques on the ring (opposing ω), N·m.
+    #[inline]
+    pub fn torques(&self, omega: f64, radial_load: f64) -> (f64, f64) {
+        let sign = -(omega / SIGN_SPEED).tanh();
+        (sign * self.load(radial_load), sign * self.viscous(omega))
+    }
+
+    /// Heat the drag dissipates, W: load loss H_p = |T_dl ω| (eq. 30) and
+    /// viscous loss H_v = |T_dv ω| (eq. 31).
+    #[inline]
+    pub fn losses(&self, omega: f64, radial_load: f64) -> (f64, f64) {
+        let (load, viscous) = self.torques(omega, radial_load);
+        ((load * omega).abs(), (viscous * omega).abs())
     }
 }
 

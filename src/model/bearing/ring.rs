@@ -75,7 +75,9 @@ impl Component for RingBearing {
     }
 
     fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport {
-        self.shaft.report(port, &RaceMotion::from_states(x), None)
+        let mut r = self.shaft.report(port, &RaceMotion::from_states(x), None);
+        (r.load_drag_power, r.viscous_drag_power) = self.drag.losses(x[4], r.normal_force);
+        r
     }
 
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64 {

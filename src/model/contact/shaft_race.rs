@@ -100,6 +100,8 @@ impl ShaftRaceContact {
             race_surface_speed: race.spin * self.race_radius(),
             slip_velocity: s.slip,
             friction_power: (s.friction_force * s.slip).abs(),
+            load_drag_power: 0.0,
+            viscous_drag_power: 0.0,
             temperature_rises,
         }
     }

@@ -16,6 +16,6 @@ mod timoshenko_element;
 pub use disk::Disk;
 pub use imbalance::Imbalance;
 pub use dof::{DOF_PER_NODE, Dof, dof_index};
-pub use rayleigh::RayleighDamping;
+pub use rayleigh::{RIGID_BODY_LIMIT_HZ, RayleighDamping, is_rigid_body};
 pub use rotor::{LinearSupport, Rotor, RotorMatrices};
 pub use timoshenko_element::{ElementMatrices, TimoshenkoElement};

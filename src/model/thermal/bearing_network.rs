@@ -3,8 +3,17 @@
 //! resistances of Table 1, losing heat to the ambient through the shaft and
 //! the housing. `M_c Ṫ = A_c T + H` (eq. 33), written for the temperature rise
 //! θ = T − T_ambient. The expansions of eqs. (34)–(36) feed the ball contacts.
+//!
+//! Two entries of Table 1 are corrected (docs/assumptions.md, "Thermal network"):
+//! - the ball resistance is printed `R_b = r_b/(n k_b π r_b)`, which is K·m/W,
+//!   not K/W; conduction through n balls of cross-section π r_b² over a length
+//!   r_b is `R_b = r_b/(n k_b π r_b²)`, used here;
+//! - the second inner race/shaft entry `R_s = 1/(π k_s W_i)` (shaft-side
+//!   constriction) sits in series with `R_i` between shaft and inner race.
 
 use std::f64::consts::PI;
+
+use serde::Serialize;
 
 /// Network nodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,6 +53,8 @@ pub struct ThermalGeometry {
     pub h_shaft: f64,
     /// Heat capacities m·c_p of the five nodes, J/K.
     pub capacities: [f64; 5],
+    /// Specific heat c_p the capacities were made with, J/(kg·K).
+    pub specific_heat: f64,
     /// Thermal expansion coefficient ξ, 1/K; Poisson's ratio ν.
     pub expansion: f64,
     pub poisson: f64,
@@ -57,6 +68,22 @@ pub struct BearingThermal {
     pub links: Vec<(Node, Node, f64)>,
     /// Conductance of each node to the ambient, W/K.
     pub to_ambient: [f64; 5],
+    /// Every resistance of Table 1 with its formula and value, for inspection
+    /// (`catcher thermal-network`).
+    pub resistances: Vec<Resistance>,
+}
+
+/// One thermal resistance of Table 1 as built.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Resistance {
+    /// Table 1's symbol (`R_Li`, `R_b`, …).
+    pub symbol: &'static str,
+    /// What it joins.
+    pub between: &'static str,
+    /// The formula used (with the corrections of the module docs).
+    pub formula: &'static str,
+    /// Value, K/W.
+    pub value_k_per_w: f64,
 }
 
 fn parallel(a: f64, b: f64) -> f64 {
@@ -64,24 +91,40 @@ fn parallel(a: f64, b: f64) -> f64 {
 }
 
 impl BearingThermal {
-    /// Resistances of Table 1.
+    /// Resistances of Table 1 (two entries corrected, module docs).
     pub fn new(g: ThermalGeometry) -> Self {
         let (rs, ri, re, ro, rh) = (g.shaft_radius, g.inner_raceway_radius, g.outer_raceway_radius, g.outer_radius, g.housing_radius);
         let (w, rb, n, k, kl) = (g.width, g.ball_radius, g.n_balls as f64, g.k_steel, g.k_lubricant);
+        let (lh, hh) = (g.housing_length, g.h_housing);
         let r_li = rb / (kl * (2.0 * PI * ri * w - PI * n * rb * rb).max(1e-12));
         let r_le = rb / (kl * (2.0 * PI * re * w - PI * n * rb * rb).max(1e-12));
-        let r_b = rb / (n * k * PI * rb);
-        let r_2 = parallel(r_li, r_b / 2.0); // inner race – balls
-        let r_1 = parallel(r_le, r_b / 2.0); // balls – outer race
-        let r_i = (ri / rs).ln() / (2.0 * PI * k * w); // shaft – inner race
-        let r_e = (ro / re).ln() / (2.0 * PI * k * w); // outer race – housing
-        let (lh, hh) = (g.housing_length, g.h_housing);
+        let r_b = rb / (n * k * PI * rb * rb);
+        let r_2 = parallel(r_li, r_b / 2.0);
+        let r_1 = parallel(r_le, r_b / 2.0);
+        let r_i = (ri / rs).ln() / (2.0 * PI * k * w);
+        let r_s = 1.0 / (PI * k * w);
+        let r_e = (ro / re).ln() / (2.0 * PI * k * w);
         let r_hr = (rh / ro).ln() / (2.0 * PI * k * lh) + 1.0 / (hh * 2.0 * PI * rh * lh);
         let r_ha = lh / (2.0 * PI * k * (rh * rh - ro * ro)) + 1.0 / (hh * PI * (rh * rh - ro * ro));
         let r_h = parallel(r_hr, r_ha);
         let r_sa = g.shaft_length / (k * PI * rs * rs) + 1.0 / (g.h_shaft * PI * rs * rs);
+        let resistances = vec![
+            Resistance { symbol: "R_Li", between: "inner race – balls, through the lubricant", formula: "r_b / (k_l (2π r_i W − π n r_b²))", value_k_per_w: r_li },
+            Resistance { symbol: "R_Le", between: "balls – outer race, through the lubricant", formula: "r_b / (k_l (2π r_e W − π n r_b²))", value_k_per_w: r_le },
+            Resistance { symbol: "R_b", between: "through the balls (corrected: r_b², not r_b)", formula: "r_b / (n k π r_b²)", value_k_per_w: r_b },
+            Resistance { symbol: "R_2", between: "inner race – balls", formula: "R_Li ∥ R_b/2", value_k_per_w: r_2 },
+            Resistance { symbol: "R_1", between: "balls – outer race", formula: "R_Le ∥ R_b/2", value_k_per_w: r_1 },
+            Resistance { symbol: "R_i", between: "inner race ring (radial conduction)", formula: "ln(r_i/r_s) / (2π k W)", value_k_per_w: r_i },
+            Resistance { symbol: "R_s", between: "shaft side of the inner race fit (in series with R_i)", formula: "1 / (π k W)", value_k_per_w: r_s },
+            Resistance { symbol: "R_i + R_s", between: "shaft – inner race", formula: "R_i + R_s", value_k_per_w: r_i + r_s },
+            Resistance { symbol: "R_e", between: "outer race – housing", formula: "ln(r_o/r_e) / (2π k W)", value_k_per_w: r_e },
+            Resistance { symbol: "R_hr", between: "housing – ambient, radial", formula: "ln(r_h/r_o)/(2π k L_h) + 1/(h_h 2π r_h L_h)", value_k_per_w: r_hr },
+            Resistance { symbol: "R_ha", between: "housing – ambient, axial", formula: "L_h/(2π k (r_h² − r_o²)) + 1/(h_h π (r_h² − r_o²))", value_k_per_w: r_ha },
+            Resistance { symbol: "R_h", between: "housing – ambient", formula: "R_hr ∥ R_ha", value_k_per_w: r_h },
+            Resistance { symbol: "R_sa", between: "shaft – ambient", formula: "L_s/(k π r_s²) + 1/(h_s π r_s²)", value_k_per_w: r_sa },
+        ];
         let links = vec![
-            (Node::Shaft, Node::InnerRace, 1.0 / r_i),
+            (Node::Shaft, Node::InnerRace, 1.0 / (r_i + r_s)),
             (Node::InnerRace, Node::Balls, 1.0 / r_2),
             (Node::Balls, Node::OuterRace, 1.0 / r_1),
             (Node::OuterRace, Node::Housing, 1.0 / r_e),
@@ -89,7 +132,12 @@ impl BearingThermal {
         let mut to_ambient = [0.0; 5];
         to_ambient[Node::Shaft as usize] = 1.0 / r_sa;
         to_ambient[Node::Housing as usize] = 1.0 / r_h;
-        Self { geometry: g, links, to_ambient }
+        Self { geometry: g, links, to_ambient, resistances }
+    }
+
+    /// The resistance named `symbol` in Table 1, K/W.
+    pub fn resistance(&self, symbol: &str) -> Option<f64> {
+        self.resistances.iter().find(|r| r.symbol == symbol).map(|r| r.value_k_per_w)
     }
 
     /// dθ/dt for rises θ (K) and heat inputs (W), eq. (33).
@@ -162,6 +210,7 @@ pub(crate) mod tests {
             h_housing: 20.0,
             h_shaft: 50.0,
             capacities: [900.0, 117.0, 131.0, 250.0, 400.0],
+            specific_heat: 460.0,
             expansion: 11.7e-6,
             poisson: 0.3,
         }
@@ -197,6 +246,38 @@ pub(crate) mod tests {
         let stored: f64 = (0..5).map(|i| caps[i] * theta[i]).sum();
         assert!((theta[2] / theta_b - 1.0).abs() < 1e-3, "transient {} vs steady {theta_b}", theta[2]);
         assert!(((stored + lost) / heat_in - 1.0).abs() < 1e-9, "energy: in {heat_in}, stored {stored}, lost {lost}");
+    }
+
+    #[test]
+    fn conduction_resistances_scale_as_one_over_length_and_the_ball_path_is_n_rods() {
+        // Every conduction resistance L/(kA) falls as 1/s when every length is
+        // scaled by s. The printed R_b = r_b/(n k π r_b) would not change at all.
+        let g = table2_geometry();
+        let s = 2.0;
+        let scaled = ThermalGeometry {
+            shaft_radius: s * g.shaft_radius,
+            inner_raceway_radius: s * g.inner_raceway_radius,
+            outer_raceway_radius: s * g.outer_raceway_radius,
+            outer_radius: s * g.outer_radius,
+            housing_radius: s * g.housing_radius,
+            housing_length: s * g.housing_length,
+            width: s * g.width,
+            ball_radius: s * g.ball_radius,
+            shaft_length: s * g.shaft_length,
+            ..g
+        };
+        let (a, b) = (BearingThermal::new(g), BearingThermal::new(scaled));
+        for symbol in ["R_Li", "R_Le", "R_b", "R_i", "R_s", "R_e"] {
+            let ratio = b.resistance(symbol).unwrap() / a.resistance(symbol).unwrap();
+            assert!((ratio - 1.0 / s).abs() < 1e-12, "{symbol}: ×{ratio}");
+        }
+        // R_b: n parallel steel rods of length r_b and section π r_b², R = L/(n k A).
+        let rods = g.ball_radius / (g.n_balls as f64 * g.k_steel * PI * g.ball_radius * g.ball_radius);
+        assert!((a.resistance("R_b").unwrap() / rods - 1.0).abs() < 1e-12);
+        // Shaft – inner race: R_i and R_s = 1/(π k W) in series.
+        let link = a.links.iter().find(|l| l.0 == Node::Shaft && l.1 == Node::InnerRace).unwrap().2;
+        let series = (g.inner_raceway_radius / g.shaft_radius).ln() / (2.0 * PI * g.k_steel * g.width) + 1.0 / (PI * g.k_steel * g.width);
+        assert!((1.0 / link / series - 1.0).abs() < 1e-12);
     }
 
     #[test]
