@@ -151,3 +151,25 @@ fn a_fitted_model_json_is_a_support_input_equal_to_its_data() {
     let e = oring_mount(&["bearing.support.data=[]".into(), format!("bearing.support.model=\"{}\"", dir.path().join("active.json").display())]).unwrap_err();
     assert!(e.contains("residues[1]") && e.contains("passive"), "{e}");
 }
+
+#[test]
+fn thermal_network_prints_every_resistance_and_capacity_with_its_formula() {
+    let out = catcher().args(["thermal-network", "studies/cases/ball-fixed-mu035.toml", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let b = &v["bearings"][0];
+    let symbols: Vec<&str> = b["resistances"].as_array().unwrap().iter().map(|r| r["symbol"].as_str().unwrap()).collect();
+    for s in ["R_Li", "R_Le", "R_b", "R_1", "R_2", "R_i", "R_s", "R_e", "R_hr", "R_ha", "R_h", "R_sa"] {
+        assert!(symbols.contains(&s), "{s} missing from {symbols:?}");
+    }
+    for r in b["resistances"].as_array().unwrap() {
+        assert!(r["value_k_per_w"].as_f64().unwrap() > 0.0 && !r["formula"].as_str().unwrap().is_empty());
+    }
+    // The balls' capacity is n m_b c_p: 10 × 0.0284 kg × 460 J/(kg·K).
+    let balls = b["capacities"].as_array().unwrap().iter().find(|c| c["node"] == "balls").unwrap();
+    assert!((balls["capacity_j_per_k"].as_f64().unwrap() / (10.0 * 7850.0 * std::f64::consts::PI / 6.0 * 0.01905_f64.powi(3) * 460.0) - 1.0).abs() < 1e-9);
+    // A ring-AB case has no network: a clear error, exit status 2.
+    let out = catcher().args(["thermal-network", "studies/cases/ring-fixed-mu035.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no ball bearing"));
+}

@@ -12,12 +12,6 @@ fn case(name: &str, sets: &[&str]) -> BuiltCase {
     load(Path::new(&format!("studies/cases/{name}.toml")), &overrides).unwrap()
 }
 
-fn peak_force(c: &BuiltCase) -> f64 {
-    let r = simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
-    assert_eq!(r.summary.status, DropStatus::Completed, "{:?}", r.summary.error);
-    r.summary.peak_contact_force_n
-}
-
 #[test]
 fn at_zero_speed_the_rotor_settles_on_the_abs_and_they_carry_its_weight() {
     // The AMBs act as dashpots (2e4 N·s/m) so the rotor settles: the shaft's own damping no longer damps its rigid-body motion.
@@ -91,46 +85,115 @@ fn without_friction_or_damping_a_drop_conserves_energy() {
     assert!(log.max_drift / scale < 1e-3, "energy drift {:.3e} J of m g c = {scale:.3} J", log.max_drift);
 }
 
+fn summary(c: &BuiltCase) -> catcher::sim::DropSummary {
+    let r = simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
+    assert_eq!(r.summary.status, DropStatus::Completed, "{:?}", r.summary.error);
+    r.summary
+}
+
+/// The drop metrics a study stores agree between two runs: peak and
+/// whirl-phase mean contact force and the deflection ratio within `rel`, the
+/// minimum whirl frequency within `rel`, the backward-whirl duration within
+/// 2 ms (the detector's hold) plus `rel`.
+fn assert_same_drop(label: &str, a: &catcher::sim::DropSummary, b: &catcher::sim::DropSummary, rel: f64) {
+    eprintln!(
+        "{label}: peak {:.1}/{:.1} N, whirl mean {:.1}/{:.1} N, min whirl {:.2}/{:.2} Hz, BW {:.4}/{:.4} s, deflection {:.4}/{:.4}",
+        a.peak_contact_force_n,
+        b.peak_contact_force_n,
+        a.whirl_mean_contact_force_n,
+        b.whirl_mean_contact_force_n,
+        a.min_whirl_frequency_hz,
+        b.min_whirl_frequency_hz,
+        a.backward_whirl_duration_s,
+        b.backward_whirl_duration_s,
+        a.max_deflection_ratio,
+        b.max_deflection_ratio
+    );
+    let close = |x: f64, y: f64| (x / y - 1.0).abs() < rel;
+    assert!(a.backward_whirl && b.backward_whirl, "{label}: the span reaches backward whirl");
+    assert!(close(a.peak_contact_force_n, b.peak_contact_force_n), "{label}: peak force");
+    assert!(close(a.whirl_mean_contact_force_n, b.whirl_mean_contact_force_n), "{label}: whirl-phase mean force");
+    assert!(close(a.min_whirl_frequency_hz, b.min_whirl_frequency_hz), "{label}: min whirl frequency");
+    assert!(close(a.max_deflection_ratio, b.max_deflection_ratio), "{label}: deflection ratio");
+    assert!(
+        (a.backward_whirl_duration_s - b.backward_whirl_duration_s).abs() < 2e-3 + rel * b.backward_whirl_duration_s,
+        "{label}: backward-whirl duration"
+    );
+}
+
+// 0.1 s: the first impacts, the onset of backward whirl and 0.07 s of it.
+const SPAN: &str = "drop.duration_s=0.1";
+
 #[test]
-fn halving_the_tolerance_changes_peak_force_by_less_than_1_percent() {
-    // 0.06 s: the first impacts and the onset of backward whirl, where the peak force occurs.
-    let f1 = peak_force(&case("ring-fixed-mu035", &["drop.duration_s=0.06", "solver.tolerance=1e-6"]));
-    let f2 = peak_force(&case("ring-fixed-mu035", &["drop.duration_s=0.06", "solver.tolerance=5e-7"]));
-    assert!((f1 / f2 - 1.0).abs() < 0.01, "{f1} vs {f2}");
+fn halving_the_tolerance_keeps_every_drop_metric() {
+    let a = summary(&case("ring-fixed-mu035", &[SPAN, "solver.tolerance=1e-6"]));
+    let b = summary(&case("ring-fixed-mu035", &[SPAN, "solver.tolerance=2.5e-7"]));
+    assert_same_drop("tolerance 1e-6 vs 2.5e-7", &a, &b, 0.01);
 }
 
 #[test]
-fn rk4_reference_converges_and_agrees_with_dopri5() {
-    let base = ["drop.duration_s=0.06", "solver.method=\"rk4\""];
-    let f_a = peak_force(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=2e-6"]].concat()));
-    let f_b = peak_force(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=1e-6"]].concat()));
-    assert!((f_a / f_b - 1.0).abs() < 0.01, "RK4 h vs h/2: {f_a} vs {f_b}");
-    let f_d = peak_force(&case("ring-fixed-mu035", &["drop.duration_s=0.06"]));
-    assert!((f_d / f_b - 1.0).abs() < 0.01, "DOPRI5 {f_d} vs RK4 {f_b}");
+fn rk4_converges_in_its_step_and_agrees_with_dopri5() {
+    // A fixed-step method shows step convergence directly (DOPRI5's step is held by stability).
+    let base = [SPAN, "solver.method=\"rk4\""];
+    let h2 = summary(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=2e-6"]].concat()));
+    let h1 = summary(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=1e-6"]].concat()));
+    assert_same_drop("RK4 h = 2 µs vs 1 µs", &h2, &h1, 0.01);
+    let d = summary(&case("ring-fixed-mu035", &[SPAN]));
+    assert_same_drop("DOPRI5 vs RK4 1 µs", &d, &h1, 0.01);
 }
 
 #[test]
 fn modal_truncation_at_the_default_cutoff_matches_the_full_model() {
-    let span = "drop.duration_s=0.06";
-    let reduced = peak_force(&case("ring-fixed-mu035", &[span]));
-    let doubled = peak_force(&case("ring-fixed-mu035", &[span, "solver.modal_cutoff_hz=10000"]));
-    let full = peak_force(&case("ring-fixed-mu035", &[span, "solver.full_model=true"]));
-    assert!((reduced / full - 1.0).abs() < 0.02, "reduced {reduced} vs full {full}");
-    assert!((doubled / full - 1.0).abs() < 0.02, "2x cutoff {doubled} vs full {full}");
+    let reduced = summary(&case("ring-fixed-mu035", &[SPAN]));
+    let doubled = summary(&case("ring-fixed-mu035", &[SPAN, "solver.modal_cutoff_hz=10000"]));
+    let full = summary(&case("ring-fixed-mu035", &[SPAN, "solver.full_model=true"]));
+    assert_same_drop("5 kHz cut-off vs full", &reduced, &full, 0.02);
+    assert_same_drop("10 kHz cut-off vs full", &doubled, &full, 0.02);
 }
 
 #[test]
 fn friction_regularisation_of_the_cases_matches_the_texts_value() {
     // The shipped cases use ε_f = 100 s/m; the text's 1e4 must give the same drop.
-    let span = "drop.duration_s=0.06";
-    let c = case("ring-fixed-mu035", &[span]);
-    let ours = simulate_drop("a", c.model.clone(), &c.settings, &mut |_| {});
-    let c = case("ring-fixed-mu035", &[span, "bearing.friction.epsilon_f_s_per_m=1e4"]);
-    let text = simulate_drop("b", c.model.clone(), &c.settings, &mut |_| {});
-    let (a, b) = (&ours.summary, &text.summary);
-    assert!((a.peak_contact_force_n / b.peak_contact_force_n - 1.0).abs() < 0.01);
-    assert!((a.min_whirl_frequency_hz / b.min_whirl_frequency_hz - 1.0).abs() < 0.02);
-    assert!(a.backward_whirl && b.backward_whirl, "the span reaches backward whirl");
+    let ours = summary(&case("ring-fixed-mu035", &[SPAN]));
+    let text = summary(&case("ring-fixed-mu035", &[SPAN, "bearing.friction.epsilon_f_s_per_m=1e4"]));
+    assert_same_drop("ε_f 100 vs 1e4", &ours, &text, 0.02);
+}
+
+#[test]
+fn a_free_rotor_keeps_its_lateral_momentum_with_the_shipped_damping_on() {
+    // No gravity, no imbalance, no contact: the rotor translates at 1 mm/s
+    // (50 µm in 0.05 s, inside the 300 µm clearance). Structural damping acts
+    // on the deformation only, so the momentum Σ M ẏ must stay; damping the
+    // rigid-body modes (α_M M, ≈ 120 N·s/m to ground) would lose 6 % of it.
+    let c = case("ring-fixed-mu035", &["drop.gravity_m_s2=0", "rotor.imbalance.amount_kg_m=0"]);
+    assert!(c.model.rotor.damping.alpha_m > 0.0, "the shipped damping has a mass term");
+    let sys = DropSystem::new(c.model.clone(), c.settings.modal_cutoff_hz);
+    let mass = sys.model.rotor.matrices().mass;
+    let n = sys.model.rotor.n_dof();
+    let m = sys.n_modes();
+    let ones_y = nalgebra::DVector::from_fn(n, |i, _| if i % 4 == 0 { 1.0 } else { 0.0 });
+    let mut y0 = sys.initial_state();
+    let eta_dot = sys.basis.shapes.transpose() * &mass * (&ones_y * 1e-3);
+    y0[m..2 * m].copy_from_slice(eta_dot.as_slice());
+    let momentum = |y: &[f64]| {
+        let v = &sys.basis.shapes * nalgebra::DVector::from_column_slice(&y[m..2 * m]);
+        (ones_y.transpose() * &mass * v)[(0, 0)]
+    };
+    let p0 = momentum(&y0);
+    struct Last(Vec<f64>);
+    impl StepObserver for Last {
+        fn observe(&mut self, s: &catcher::sim::Step) -> catcher::sim::Control {
+            self.0.copy_from_slice(s.y1);
+            catcher::sim::Control::Continue
+        }
+    }
+    let Integrator::Dopri5(d) = c.settings.integrator else { panic!() };
+    let mut last = Last(y0.clone());
+    d.integrate(&sys, 0.0, &y0, 0.05, &mut last).unwrap();
+    let p1 = momentum(&last.0);
+    assert!((p0 - sys.model.rotor.total_mass() * 1e-3).abs() < 1e-9);
+    assert!(sys.bearing_report(&last.0, 0).normal_force == 0.0, "no contact");
+    assert!((p1 / p0 - 1.0).abs() < 1e-6, "momentum {p0:.6e} → {p1:.6e}");
 }
 
 #[test]

@@ -69,9 +69,9 @@ fn jeffcott(spin: f64) -> DropModel {
     }
 }
 
-/// Closed-form rolling whirl rate (rad/s, negative), with the penetration from
-/// the normal force solved by fixed-point iteration.
-fn rolling_whirl(spin: f64, contact: &LineContact) -> f64 {
+/// Closed-form rolling whirl rate (rad/s, negative) and normal force (N), with
+/// the penetration from the normal force solved by fixed-point iteration.
+fn rolling_whirl(spin: f64, contact: &LineContact) -> (f64, f64) {
     let m = MASS + 2.0 * 0.1 * SHAFT_DENSITY * std::f64::consts::PI * RADIUS * RADIUS; // disk + shaft
     let k = 2.0 * K_EACH;
     let mut delta = 0.0;
@@ -82,7 +82,8 @@ fn rolling_whirl(spin: f64, contact: &LineContact) -> f64 {
         let n = (m * w * w - k) * e;
         delta = (n / contact.stiffness).powf(0.9);
     }
-    w
+    let e = CLEARANCE + delta;
+    (w, (m * w * w - k) * e)
 }
 
 #[test]
@@ -94,7 +95,7 @@ fn rolling_backward_whirl_settles_at_minus_spin_times_r_over_c() {
         AuxBearing::Ring(r) => r.shaft.contact,
         AuxBearing::Ball(_) => unreachable!(),
     };
-    let expected = rolling_whirl(spin, &contact);
+    let (expected, expected_force) = rolling_whirl(spin, &contact);
     assert!(expected.abs() > 1.5 * omega_n);
 
     // Rigid-body modes plus residual flexibility at the loaded nodes: the stiff shaft's
@@ -138,6 +139,10 @@ fn rolling_backward_whirl_settles_at_minus_spin_times_r_over_c() {
     // Rolling: the slip at the contact has died out.
     let last = result.history.last().unwrap();
     assert!(last.contact[0].slip_velocity.abs() < 0.01 * spin * RADIUS + 1e-4, "slip {}", last.contact[0].slip_velocity);
-    assert!(last.contact[0].normal_force > 0.0);
+    // The contact carries the whirling rotor's net centrifugal load: N = (m ω_w² − k) e.
+    let tail_force: Vec<f64> = result.history.iter().filter(|h| h.t > 0.2).map(|h| h.contact[0].normal_force).collect();
+    let mean_force = tail_force.iter().sum::<f64>() / tail_force.len() as f64;
+    eprintln!("normal force {mean_force:.2} N, closed form {expected_force:.2} N");
+    assert!((mean_force / expected_force - 1.0).abs() < 0.02, "normal force {mean_force:.2} N vs closed form {expected_force:.2} N");
     let _ = system.model.bearings[0].name();
 }
