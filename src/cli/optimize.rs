@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use catcher::report::{Series, write_convergence_plot};
-use catcher::study::metrics::Metric;
 use catcher::study::optimizer::{OptimizeEvent, OptimizeOptions, optimize_study};
 use catcher::study::pareto::front;
 use catcher::study::runner::LoadedStudy;
@@ -97,7 +96,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             &format!("{name}: best feasible {}", report.first_objective),
             &report.first_objective,
             &[Series { name: resolved.method, values: &report.best_history }],
-            goal.metric == Metric::LifeDrops,
+            goal.metric.is_life(),
         ),
     };
     match plotted {

@@ -33,6 +33,8 @@ fn short(v: f64) -> String {
 fn label(m: Metric) -> &'static str {
     match m {
         Metric::LifeDrops => "life",
+        Metric::LifeDropsCalibrated => "life (calibrated)",
+        Metric::WhirlMeanContactForceN => "whirl mean force",
         Metric::PeakContactForceN => "F [N]",
         Metric::MaxDeflectionRatio => "DR",
         Metric::MaxPenetrationM => "pen [m]",
@@ -130,7 +132,7 @@ pub fn write_map_plots(dir: &Path, grid: &MapGrid, fields: &[Metric]) -> PlotRes
         if vals.is_empty() {
             continue;
         }
-        let log = f == Metric::LifeDrops && vals.iter().all(|v| *v > 0.0);
+        let log = f.is_life() && vals.iter().all(|v| *v > 0.0);
         let tr = |v: f64| if log { v.log10() } else { v };
         let (lo, hi) = vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(tr(v)), b.max(tr(v))));
         let path = dir.join(format!("field_{}.svg", f.column()));

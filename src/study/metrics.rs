@@ -9,8 +9,13 @@ use crate::sim::DropSummary;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Metric {
-    /// Auxiliary-bearing fatigue life, drops to failure (bearing types with a fatigue model).
+    /// Auxiliary-bearing fatigue life, drops to failure (bearing types with a
+    /// fatigue model), with the uncalibrated (published) S–N curve.
     LifeDrops,
+    /// The same with the case's calibrated S–N coefficient (NULL without one).
+    LifeDropsCalibrated,
+    /// Mean normal contact force during backward whirl, N (0 without whirl).
+    WhirlMeanContactForceN,
     PeakContactForceN,
     MaxDeflectionRatio,
     MaxPenetrationM,
@@ -20,8 +25,10 @@ pub enum Metric {
 }
 
 impl Metric {
-    pub const ALL: [Metric; 7] = [
+    pub const ALL: [Metric; 9] = [
         Metric::LifeDrops,
+        Metric::LifeDropsCalibrated,
+        Metric::WhirlMeanContactForceN,
         Metric::PeakContactForceN,
         Metric::MaxDeflectionRatio,
         Metric::MaxPenetrationM,
@@ -34,6 +41,8 @@ impl Metric {
     pub fn column(self) -> &'static str {
         match self {
             Metric::LifeDrops => "life_drops",
+            Metric::LifeDropsCalibrated => "life_drops_calibrated",
+            Metric::WhirlMeanContactForceN => "whirl_mean_contact_force_n",
             Metric::PeakContactForceN => "peak_contact_force_n",
             Metric::MaxDeflectionRatio => "max_deflection_ratio",
             Metric::MaxPenetrationM => "max_penetration_m",
@@ -61,6 +70,8 @@ impl Metric {
     pub fn of(self, s: &DropSummary) -> Option<f64> {
         match self {
             Metric::LifeDrops => s.fatigue_life_drops,
+            Metric::LifeDropsCalibrated => s.fatigue_life_drops_calibrated,
+            Metric::WhirlMeanContactForceN => Some(s.whirl_mean_contact_force_n),
             Metric::MaxTemperatureRiseK => s.max_temperature_rise_k,
             Metric::PeakContactForceN => Some(s.peak_contact_force_n),
             Metric::MaxDeflectionRatio => Some(s.max_deflection_ratio),
@@ -70,9 +81,14 @@ impl Metric {
         }
     }
 
+    /// Whether the metric is a fatigue life (log-scaled in plots and the optimiser).
+    pub fn is_life(self) -> bool {
+        matches!(self, Metric::LifeDrops | Metric::LifeDropsCalibrated)
+    }
+
     /// Whether larger is better when nothing else is said.
     pub fn larger_is_better(self) -> bool {
-        matches!(self, Metric::LifeDrops | Metric::MinWhirlFrequencyHz)
+        matches!(self, Metric::LifeDrops | Metric::LifeDropsCalibrated | Metric::MinWhirlFrequencyHz)
     }
 }
 

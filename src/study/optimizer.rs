@@ -104,11 +104,11 @@ pub struct Transform {
 }
 
 fn scale(m: Metric, v: f64) -> f64 {
-    if m == Metric::LifeDrops { v.clamp(1e-300, LIFE_CAP_DROPS).log10() } else { v }
+    if m.is_life() { v.clamp(1e-300, LIFE_CAP_DROPS).log10() } else { v }
 }
 
 fn unscale(m: Metric, v: f64) -> f64 {
-    if m == Metric::LifeDrops { 10f64.powf(v) } else { v }
+    if m.is_life() { 10f64.powf(v) } else { v }
 }
 
 impl Transform {

@@ -253,6 +253,7 @@ impl Store {
                          backward_whirl_duration_s = ?, min_whirl_frequency_hz = ?, max_temperature_rise_k = ?, \
                          race_spin_up_time_s = ?, final_rotor_speed_rpm = ?, simulated_time_s = ?, steps = ?, \
                          rhs_evaluations = ?, wall_time_s = ?, summary_json = ?, \
+                         life_drops_calibrated = ?, whirl_mean_contact_force_n = ?, \
                          finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?",
                     )
                     .bind(status)
@@ -272,6 +273,8 @@ impl Store {
                     .bind(s.map(|s| s.rhs_evaluations as i64))
                     .bind(outcome.wall_time_s)
                     .bind(s.map(|s| serde_json::to_string(s).unwrap_or_default()))
+                    .bind(m(Metric::LifeDropsCalibrated))
+                    .bind(m(Metric::WhirlMeanContactForceN))
                     .bind(id)
                     .execute(&mut *tx)
                     .await
