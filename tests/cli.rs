@@ -173,3 +173,32 @@ fn thermal_network_prints_every_resistance_and_capacity_with_its_formula() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no ball bearing"));
 }
+
+#[test]
+fn a_ball_drop_reports_both_lives_its_duration_and_its_heat_sources() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = catcher()
+        .args(["simulate", "studies/cases/ball-fixed-mu035.toml", "--quiet", "--set", "drop.duration_s=0.05", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["drop_duration_s"].as_f64(), Some(0.05));
+    let (life, calibrated) = (s["fatigue_life_drops"].as_f64().unwrap(), s["fatigue_life_drops_calibrated"].as_f64().unwrap());
+    assert!(life > calibrated, "the calibration shortens the life: {life} vs {calibrated}");
+    let b = &s["bearings"][0];
+    for key in ["friction_energy_j", "load_drag_energy_j", "viscous_drag_energy_j", "whirl_mean_contact_force_n"] {
+        assert!(b[key].as_f64().is_some(), "{key}");
+    }
+    assert_eq!(b["final_temperature_rises_k"].as_array().unwrap().len(), 5);
+    // A bad calibration is refused with its field named, exit status 2.
+    let out = catcher()
+        .args(["simulate", "studies/cases/ball-fixed-mu035.toml", "--quiet", "--set", "bearing.fatigue.calibrated_sn_coefficient_pa=-1", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("fatigue.calibrated_sn_coefficient_pa") && e.contains("-1"), "{e}");
+}
