@@ -8,6 +8,12 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 use sha2::{Digest, Sha256};
+
+/// Revision of the physics behind every stored number. It is part of a study's
+/// identity, so a store written by a model that computed other numbers for the
+/// same inputs (e.g. before issue #10's corrections) is refused on resume
+/// instead of mixed with new runs. Change it with any change that moves results.
+pub const PHYSICS_REVISION: &str = "2026-12-14 issue-10: Table 1 corrected, elastic-only shaft damping, race inertia with balls and cage, ±τ0 on the published S–N curve";
 use tokio::sync::mpsc;
 
 use super::error::StudyError;
@@ -57,9 +63,12 @@ impl LoadedStudy {
         Ok(study)
     }
 
-    /// sha256 of the study text and the base case text.
+    /// sha256 of the study text, the base case text and catcher's
+    /// [`PHYSICS_REVISION`]: results of another model revision never mix in.
     pub fn hash(&self) -> String {
         let mut h = Sha256::new();
+        h.update(PHYSICS_REVISION.as_bytes());
+        h.update([0]);
         h.update(self.spec_text.as_bytes());
         h.update([0]);
         h.update(self.base_case_text.as_bytes());
@@ -246,4 +255,24 @@ pub(crate) async fn execute(
     }
     worker.join().map_err(|_| StudyError::Query("a worker thread panicked".into()))?;
     Ok((finished, failed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_study_identity_includes_the_physics_revision() {
+        // A store written before the revision was part of the identity holds
+        // sha256(spec ∖0 base case); today's identity must differ from it, so
+        // such a store is refused on resume instead of mixed with new runs.
+        let study = LoadedStudy::read(Path::new("studies/support-friction.toml")).unwrap();
+        let mut old = Sha256::new();
+        old.update(study.spec_text.as_bytes());
+        old.update([0]);
+        old.update(study.base_case_text.as_bytes());
+        let old: String = old.finalize().iter().map(|b| format!("{b:02x}")).collect();
+        assert_ne!(study.hash(), old);
+        assert_eq!(study.hash(), study.hash());
+    }
 }
