@@ -61,7 +61,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     for o in &out {
         println!("bearing '{}' — thermal network (section 2.3, Table 1; two entries corrected, docs/assumptions.md)", o["bearing"].as_str().unwrap_or(""));
-        println!("  inputs: {}", o["inputs"]);
+        let inputs: Vec<String> = o["inputs"]
+            .as_object()
+            .into_iter()
+            .flatten()
+            .map(|(k, v)| format!("{k} = {}", v.as_f64().map_or(v.to_string(), |x| ((x * 1e9).round() / 1e9).to_string())))
+            .collect();
+        println!("  inputs: {}", inputs.join(", "));
         println!("  {:<10} {:>12}  {:<52} {}", "resistance", "K/W", "formula", "between");
         for r in o["resistances"].as_array().into_iter().flatten() {
             println!(
