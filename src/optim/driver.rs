@@ -164,7 +164,7 @@ where
         Method::Pso => {
             let rng = unit_box::stream(seed, 1);
             let solver: ParticleSwarm<Vec<f64>, f64, ChaCha8Rng> =
-                ParticleSwarm::new((vec![0.0; d], vec![1.0; d]), (5 * d).clamp(batch.max(8), 40)).with_rng_generator(rng);
+                ParticleSwarm::new((vec![0.0; d], vec![1.0; d]), swarm_size(d, batch)).with_rng_generator(rng);
             Executor::new(Penalised(&problem), solver)
                 .configure(|s: PopulationState<_, f64>| s.max_iters(u64::MAX))
                 .add_observer(reporter(), ObserverMode::Always)
@@ -220,4 +220,34 @@ where
         }
     }
     Ok(())
+}
+
+/// Particles of the swarm: 5 per variable within 8–40, and never fewer than a
+/// batch, so one generation fills the batch (a batch above 40 grows the swarm).
+fn swarm_size(dim: usize, batch: usize) -> usize {
+    (5 * dim).clamp(8, 40).max(batch)
+}
+
+#[cfg(test)]
+mod swarm_tests {
+    use super::*;
+
+    struct Sphere;
+    impl CostFunction for Sphere {
+        type Param = Vec<f64>;
+        type Output = Evaluation;
+        fn cost(&self, x: &Self::Param) -> Result<Evaluation, Error> {
+            Ok(Evaluation::new(vec![x.iter().map(|v| (v - 0.3).powi(2)).sum()], vec![]))
+        }
+    }
+
+    #[test]
+    fn particle_swarm_takes_a_batch_larger_than_forty_particles() {
+        assert_eq!(swarm_size(2, 50), 50);
+        assert_eq!(swarm_size(2, 1), 10);
+        assert_eq!(swarm_size(20, 1), 40);
+        let settings = Settings { method: Method::Pso, dim: 2, objectives: 1, budget: 120, batch: 50, initial: None, seed: 1, reference: None };
+        let trace = optimize(Sphere, &settings, |_| {}).unwrap();
+        assert!(trace.len() <= 120 && trace.len() >= 50, "{}", trace.len());
+    }
 }
