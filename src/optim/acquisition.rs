@@ -62,7 +62,12 @@ pub fn maximise(f: &dyn Fn(&[f64]) -> f64, d: usize, anchors: &[Vec<f64>], rng: 
             }
         }
     }
-    let mut scored: Vec<(f64, Vec<f64>)> = candidates.into_iter().map(|x| (f(&x), x)).collect();
+    // A NaN score (a surrogate failing at x) ranks last, never first under `total_cmp`.
+    let score = |x: &[f64]| {
+        let v = f(x);
+        if v.is_nan() { f64::NEG_INFINITY } else { v }
+    };
+    let mut scored: Vec<(f64, Vec<f64>)> = candidates.into_iter().map(|x| (score(&x), x)).collect();
     scored.sort_by(|a, b| b.0.total_cmp(&a.0));
     let mut best = scored[0].clone();
     for (_, x0) in scored.iter().take(3) {
@@ -118,5 +123,14 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
         let x = maximise(&f, 2, &[], &mut rng);
         assert!((x[0] - 0.3).abs() < 1e-3 && (x[1] - 0.77).abs() < 1e-3, "{x:?}");
+    }
+
+    #[test]
+    fn nan_scores_never_win() {
+        // NaN over the right half of the box, a peak at (0.3, 0.77) on the left.
+        let f = |x: &[f64]| if x[0] > 0.5 { f64::NAN } else { -((x[0] - 0.3).powi(2) + (x[1] - 0.77).powi(2)) };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let x = maximise(&f, 2, &[], &mut rng);
+        assert!(x[0] <= 0.5 && (x[0] - 0.3).abs() < 1e-2, "{x:?}");
     }
 }
