@@ -265,3 +265,21 @@ fn a_baseline_runs_as_its_own_design_and_sits_where_at_places_it() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("baseline[0] 'rigid mount'.at"), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn the_database_is_a_file_path_not_a_url() {
+    // `?`, `%41` and `#` are file-name characters: the study lands in exactly
+    // that file, and readers find it there.
+    let dir = tempfile::tempdir().unwrap();
+    let study = write_study(dir.path(), "paths", 2, 0.01);
+    for name in ["res?mode=memory", "x%41.db", "a#b.db"] {
+        let db = dir.path().join(name);
+        let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(db.exists(), "{name}: no file at {}", db.display());
+        assert_eq!(runs(&db, "paths").len(), 4, "{name}");
+        let out = catcher().args(["study", "show", "paths", "--db"]).arg(&db).output().unwrap();
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    assert!(!dir.path().join("xA.db").exists());
+}

@@ -3,7 +3,6 @@
 //! that commits results in batches. Simulations never touch the database.
 
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 use std::time::Duration;
 
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
@@ -87,9 +86,9 @@ fn db_err(path: &Path) -> impl Fn(sqlx::Error) -> StudyError + '_ {
 impl Store {
     async fn connect(path: &Path, create: bool) -> Result<SqlitePool, StudyError> {
         let err = db_err(path);
-        let url = format!("sqlite://{}", path.display());
-        let options = SqliteConnectOptions::from_str(&url)
-            .map_err(&err)?
+        // By path, never through a URL: `?`, `%` and `#` are ordinary file-name characters here.
+        let options = SqliteConnectOptions::new()
+            .filename(path)
             .create_if_missing(create)
             .journal_mode(SqliteJournalMode::Wal)
             .synchronous(SqliteSynchronous::Normal)
