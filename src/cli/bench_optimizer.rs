@@ -73,8 +73,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
         println!("{:>5} {:>12} {:>10} {:>6} {:>10.4}", r.seed, f(r.best), f(r.regret), r.evaluations, r.seconds_per_iteration);
     }
-    let mut regrets: Vec<f64> = report.runs.iter().map(|r| r.regret.unwrap_or(f64::INFINITY)).collect();
-    regrets.sort_by(f64::total_cmp);
-    println!("median regret {:.6}", regrets[regrets.len() / 2]);
+    let regrets: Vec<f64> = report.runs.iter().map(|r| r.regret.unwrap_or(f64::INFINITY)).collect();
+    println!("median regret {:.6}", catcher::optim::benchmark::median(&regrets));
     Ok(())
 }
