@@ -283,3 +283,21 @@ fn the_database_is_a_file_path_not_a_url() {
     }
     assert!(!dir.path().join("xA.db").exists());
 }
+
+#[test]
+fn a_metric_the_bearing_model_does_not_compute_is_refused_before_any_run() {
+    // life_drops on ring ABs: every run would have no life, and the study
+    // (or the optimiser) would silently judge nothing.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(write_study(dir.path(), "ringlife", 2, 0.01))
+        .unwrap()
+        .replace("metric = \"deflection_ratio\"\nmax = 0.25", "metric = \"life_drops\"\nmin = 10.0");
+    let study = dir.path().join("ringlife.toml");
+    std::fs::write(&study, text).unwrap();
+    let db = dir.path().join("r.db");
+    let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("constraint[0].metric") && e.contains("life_drops") && e.contains("ball"), "{e}");
+    assert!(!db.exists() || runs(&db, "ringlife").is_empty());
+}

@@ -53,7 +53,8 @@ impl LoadedStudy {
         let study = Self { spec, spec_text, base_case_path, base_case_text, plan };
         // Fail early on a path that does not exist in the case or a value it rejects.
         if let (Some(d), Some(s)) = (study.plan.designs.first(), study.plan.samples.first()) {
-            study.build_case(&RunTask { id: 0, design_index: 0, sample_index: 0, design: d.clone(), sample: s.clone() })?;
+            let case = study.build_case(&RunTask { id: 0, design_index: 0, sample_index: 0, design: d.clone(), sample: s.clone() })?;
+            study.check_metrics_are_computed(&case)?;
             // And every baseline (the last designs).
             let n = study.plan.designs.len();
             for (k, d) in study.plan.designs[n - study.spec.baseline.len()..].iter().enumerate() {
@@ -61,6 +62,31 @@ impl LoadedStudy {
             }
         }
         Ok(study)
+    }
+
+    /// Refuses objectives and constraints the case's bearing models do not
+    /// compute (e.g. `life_drops` on ring ABs): every run would have no value
+    /// for them and the study (or the optimiser) would judge nothing.
+    fn check_metrics_are_computed(&self, case: &crate::case::BuiltCase) -> Result<(), StudyError> {
+        use crate::model::bearing::AuxBearing;
+        use super::metrics::Metric;
+        let balls: Vec<_> = case.model.bearings.iter().filter_map(|b| if let AuxBearing::Ball(x) = b { Some(x) } else { None }).collect();
+        let goals = self.spec.objective.iter().enumerate().map(|(i, o)| (format!("objective[{i}].metric"), &o.metric));
+        let limits = self.spec.constraint.iter().enumerate().map(|(i, c)| (format!("constraint[{i}].metric"), &c.metric));
+        for (field, name) in goals.chain(limits) {
+            let why = match Metric::parse(name) {
+                Some(Metric::LifeDrops) if balls.is_empty() => "is computed only by ball-by-ball ABs (type = \"ball\"); the case's bearings are ring ABs",
+                Some(Metric::MaxTemperatureRiseK) if !balls.iter().any(|b| b.thermal.is_some()) => {
+                    "is computed only by ball-by-ball ABs with their thermal network on (type = \"ball\", thermal.enabled = true)"
+                }
+                Some(Metric::LifeDropsCalibrated) if !balls.iter().any(|b| b.fatigue.calibrated_coefficient_pa.is_some()) => {
+                    "needs a ball-by-ball AB with fatigue.calibrated_sn_coefficient_pa set"
+                }
+                _ => continue,
+            };
+            return Err(StudyError::invalid(field, format!("'{name}' {why}")));
+        }
+        Ok(())
     }
 
     /// sha256 of the study text, the base case text and catcher's
