@@ -44,7 +44,9 @@ fn at_rest_the_balls_carry_the_bearing_load_and_the_bottom_ball_carries_most() {
     }
 }
 
-/// Complete elliptic integrals K(e), E(e) of modulus e by the arithmetic–geometric mean.
+/// Complete elliptic integrals K(e), E(e) of modulus e by the arithmetic–geometric mean,
+/// written here on purpose rather than taken from `model::contact`: the check
+/// below must not share code with the model it checks.
 fn elliptic(e: f64) -> (f64, f64) {
     let (mut a, mut g, mut sum, mut p) = (1.0_f64, (1.0 - e * e).sqrt(), 0.5 * e * e, 0.5);
     for _ in 0..30 {
