@@ -9,7 +9,7 @@ use crate::model::contact::{LineContact, PointContact, ShaftRaceContact, Stribec
 use crate::model::material::Material;
 use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor, TimoshenkoElement};
 use crate::model::support::{LinearMount, Support};
-use crate::sim::{Dopri5, DropModel, Integrator, Rk4, SolverSettings};
+use crate::sim::{Dopri5, DropModel, Integrator, Rk4, RosenbrockW, SolverSettings};
 
 use super::bearing_catalogue::{self, BallGeometry};
 use super::error::CaseError;
@@ -159,6 +159,11 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
             ..Dopri5::default()
         }),
         Method::Rk4 => Integrator::Rk4(Rk4 { step: positive("solver.rk4_step_s", s.rk4_step_s)? }),
+        Method::Ros34pw2 => Integrator::RosenbrockW(RosenbrockW {
+            tolerance: in_range("solver.tolerance", s.tolerance, 1e-12, 1e-2)?,
+            max_step: positive("solver.max_step_s", s.max_step_s)?,
+            ..RosenbrockW::default()
+        }),
     };
     let settings = SolverSettings {
         integrator,

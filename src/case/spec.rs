@@ -448,9 +448,13 @@ pub struct DropSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
+    /// Explicit Dormand–Prince 5(4).
     #[default]
     Dopri5,
+    /// Fixed-step classical RK4 (reference runs).
     Rk4,
+    /// Linearly implicit Rosenbrock-W 3(2): contact stiffness and the friction slope implicit.
+    Ros34pw2,
 }
 
 /// Integrator settings.
@@ -459,10 +463,10 @@ pub enum Method {
 pub struct SolverSpec {
     #[serde(default)]
     pub method: Method,
-    /// Relative error tolerance of DOPRI5 (absolute: tolerance × state scale).
+    /// Relative error tolerance of the adaptive methods (absolute: tolerance × state scale).
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
-    /// Largest DOPRI5 step, s.
+    /// Largest step of the adaptive methods, s.
     #[serde(default = "default_max_step")]
     pub max_step_s: f64,
     /// RK4 step, s.

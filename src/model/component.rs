@@ -56,6 +56,32 @@ pub struct ContactReport {
     pub temperature_rises: Option<[f64; 5]>,
 }
 
+/// Entries a [`StiffTerm`] may name among a component's own states.
+pub const STIFF_TERM_ENTRIES: usize = 6;
+
+/// One rank-one part of a component's stiff Jacobian: a scalar force F (a
+/// contact's normal force, its friction force) that depends steeply on the
+/// states, and what one newton of it does. The simulator maps it onto the
+/// whole state; a linearly implicit integrator treats it implicitly. Entries of
+/// the sparse lists that are not used stay `(0, 0.0)`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StiffTerm {
+    /// ∂F/∂(node displacement), N/m.
+    pub d_position: [f64; 2],
+    /// ∂F/∂(node velocity), N·s/m.
+    pub d_velocity: [f64; 2],
+    /// ∂F/∂Ω, N·s.
+    pub d_spin: f64,
+    /// ∂F/∂x over the component's own states: (state index, value).
+    pub d_states: [(usize, f64); STIFF_TERM_ENTRIES],
+    /// Force on the rotor node per newton of F.
+    pub port_force: [f64; 2],
+    /// Torque on the rotor spin per newton of F, m.
+    pub spin_torque: f64,
+    /// Rates of the component's own states per newton of F: (state index, value).
+    pub rates: [(usize, f64); STIFF_TERM_ENTRIES],
+}
+
 /// The component contract.
 pub trait Component {
     /// Name given in the case (e.g. `left`).
@@ -79,4 +105,7 @@ pub trait Component {
     fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport;
     /// Mechanical energy stored in the component (kinetic and elastic), J.
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64;
+    /// Appends the stiff parts of the component's Jacobian at this instant
+    /// (contacts in load). Default: none, the component is integrated explicitly.
+    fn stiff_terms(&self, _port: &RotorPort, _x: &[f64], _out: &mut Vec<StiffTerm>) {}
 }

@@ -1,9 +1,11 @@
-//! Dormand–Prince 5(4) embedded Runge–Kutta with step-size control, a maximum
-//! step, and contact-onset landing: a step that would carry a contact from
-//! open to deeply closed is retried shorter, so impacts are resolved from
-//! their first instant rather than stepped over.
+//! Dormand–Prince 5(4) embedded Runge–Kutta with PI step-size control, a
+//! maximum step, and contact-onset landing: a step that would carry a contact
+//! from open to deeply closed is retried to end at the located onset, so
+//! impacts are resolved from their first instant rather than stepped over.
 
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
+use super::onset::OnsetLocator;
+use super::step_control::PiController;
 
 /// Settings of the adaptive integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,7 +74,8 @@ impl Dopri5 {
         sys.rhs(t, &y, &mut k[0]);
         stats.rhs_evaluations += 1;
         let mut h = self.initial_step.min(self.max_step);
-        let mut last_rejected = false;
+        let mut control = PiController::new(5.0);
+        let mut onset = OnsetLocator::new(n, n_ev, self.onset_tolerance);
         let mut onset_tries = 0;
 
         while t < t_end {
@@ -109,15 +112,13 @@ impl Dopri5 {
                 if h_try <= self.min_step {
                     return Err(IntegrationError::NonFinite { t, stats });
                 }
-                h = h_try * 0.1;
+                h = control.rejected(h_try, f64::INFINITY);
                 stats.rejected_steps += 1;
-                last_rejected = true;
                 continue;
             }
             if err > 1.0 {
                 stats.rejected_steps += 1;
-                h = h_try * (0.9 * err.powf(-0.2)).max(0.2);
-                last_rejected = true;
+                h = control.rejected(h_try, err);
                 if h < self.min_step {
                     return Err(IntegrationError::StepUnderflow { t, h, stats });
                 }
@@ -127,39 +128,35 @@ impl Dopri5 {
             // Contact onset: land on it instead of stepping through.
             if n_ev > 0 {
                 sys.events(&y_new, &mut ev_new);
-                let mut theta: f64 = 1.0;
-                for (g0, g1) in ev_old.iter().zip(&ev_new) {
-                    if *g0 >= 0.0 && *g1 < -self.onset_tolerance {
-                        theta = theta.min(g0 / (g0 - g1));
+                if onset_tries < 3 {
+                    let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &k[0], f1: &k[6] };
+                    if let Some(theta) = onset.locate(sys, &step, &ev_old, &ev_new) {
+                        if h_try * theta > self.min_step * 10.0 {
+                            if onset_tries == 0 {
+                                stats.onsets += 1;
+                            }
+                            onset_tries += 1;
+                            stats.onset_retries += 1;
+                            h = h_try * theta.clamp(0.01, 0.999);
+                            continue;
+                        }
                     }
-                }
-                if theta < 1.0 && onset_tries < 8 && h_try * theta > self.min_step * 10.0 {
-                    onset_tries += 1;
-                    stats.onset_retries += 1;
-                    // Aim a little past the estimated crossing so the retry lands just inside.
-                    h = h_try * (theta + 0.5 * (1.0 - theta) * 0.1).clamp(0.01, 0.99);
-                    continue;
                 }
                 std::mem::swap(&mut ev_old, &mut ev_new);
             }
             onset_tries = 0;
 
             let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &k[0], f1: &k[6] };
-            let control = observer.observe(&step);
+            let verdict = observer.observe(&step);
             t += h_try;
             std::mem::swap(&mut y, &mut y_new);
             k.swap(0, 6);
             stats.steps += 1;
             stats.t_end = t;
-            if control == Control::Stop {
+            if verdict == Control::Stop {
                 break;
             }
-            let mut factor = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
-            if last_rejected {
-                factor = factor.min(1.0);
-            }
-            last_rejected = false;
-            h = h_try * factor;
+            h = control.accepted(h_try, err);
         }
         Ok(stats)
     }

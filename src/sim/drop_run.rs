@@ -10,6 +10,7 @@ use super::dopri5::Dopri5;
 use super::drop_system::{DropModel, DropSystem};
 use super::ode::{Control, IntegrationError, IntegrationStats, Step, StepObserver};
 use super::rk4::Rk4;
+use super::rosenbrock::RosenbrockW;
 use super::summary::{AmbSummary, BearingSummary, DropStatus, DropSummary};
 use super::whirl::{BackwardWhirlDetector, CONTACT_BAND, turned_angle};
 
@@ -20,6 +21,18 @@ const RAD_S_TO_RPM: f64 = 60.0 / (2.0 * std::f64::consts::PI);
 pub enum Integrator {
     Dopri5(Dopri5),
     Rk4(Rk4),
+    RosenbrockW(RosenbrockW),
+}
+
+impl Integrator {
+    /// Name as in `solver.method` and in results.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::Dopri5(_) => "dopri5",
+            Integrator::Rk4(_) => "rk4",
+            Integrator::RosenbrockW(r) => r.tableau.name,
+        }
+    }
 }
 
 /// How to run a drop.
@@ -86,13 +99,10 @@ pub fn run_drop(
     let outcome = match settings.integrator {
         Integrator::Dopri5(d) => d.integrate(system, 0.0, y0, settings.duration, &mut recorder),
         Integrator::Rk4(r) => r.integrate(system, 0.0, y0, settings.duration, &mut recorder),
+        Integrator::RosenbrockW(r) => r.integrate(system, 0.0, y0, settings.duration, &mut recorder),
     };
     let wall = started.elapsed().as_secs_f64();
-    let name = match settings.integrator {
-        Integrator::Dopri5(_) => "dopri5",
-        Integrator::Rk4(_) => "rk4",
-    };
-    recorder.finish(case_name, name, outcome, wall)
+    recorder.finish(case_name, settings.integrator.name(), outcome, wall)
 }
 
 struct BearingTrack {

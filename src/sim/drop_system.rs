@@ -13,10 +13,11 @@
 
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::AuxBearing;
-use crate::model::component::{Component, ContactReport, RotorPort};
+use crate::model::component::{Component, ContactReport, RotorPort, StiffTerm};
 use crate::model::rotor::{Dof, Imbalance, RayleighDamping, Rotor, dof_index};
 
 use super::modal_basis::ModalBasis;
+use super::low_rank::LowRankJacobian;
 use super::ode::OdeSystem;
 
 /// Everything that defines a drop, in SI.
@@ -270,6 +271,37 @@ impl OdeSystem for DropSystem {
 
     fn n_events(&self) -> usize {
         self.model.bearings.len()
+    }
+
+    /// Each component's stiff terms ([`Component::stiff_terms`]) mapped onto the
+    /// drop's state: the gradient through the node's rows of Φ (η for positions,
+    /// η̇ for velocities), the spin Ω and the component's own slice; the effect
+    /// through `Φᵀ` (modal forces), `1/J_p` (spin) and the component's rates.
+    fn stiff_jacobian(&self, _t: f64, y: &[f64], jac: &mut LowRankJacobian) {
+        let m = self.n_modes;
+        let mut terms: Vec<StiffTerm> = Vec::new();
+        for (i, b) in self.model.bearings.iter().enumerate() {
+            terms.clear();
+            b.stiff_terms(&self.bearing_port(y, i), self.bearing_states(y, i), &mut terms);
+            let r = &self.bearing_readers[i];
+            let o = self.bearing_offsets[i];
+            for term in &terms {
+                let (u, v) = jac.push();
+                for j in 0..m {
+                    v[j] = r.y[j] * term.d_position[0] + r.z[j] * term.d_position[1];
+                    v[m + j] = r.y[j] * term.d_velocity[0] + r.z[j] * term.d_velocity[1];
+                    u[m + j] = r.y[j] * term.port_force[0] + r.z[j] * term.port_force[1];
+                }
+                v[2 * m] = term.d_spin;
+                u[2 * m] = term.spin_torque / self.polar_inertia;
+                for &(k, d) in &term.d_states {
+                    v[o + k] += d;
+                }
+                for &(k, rate) in &term.rates {
+                    u[o + k] += rate;
+                }
+            }
+        }
     }
 
     fn events(&self, y: &[f64], out: &mut [f64]) {

@@ -4,6 +4,8 @@
 
 use thiserror::Error;
 
+use super::low_rank::LowRankJacobian;
+
 /// A first-order ODE system.
 pub trait OdeSystem {
     /// Number of states.
@@ -20,6 +22,10 @@ pub trait OdeSystem {
     /// Event functions, normalised to O(1): positive while a contact is open.
     /// An onset is a change from ≥ 0 to < 0.
     fn events(&self, _y: &[f64], _out: &mut [f64]) {}
+    /// Writes the stiff part of the Jacobian ∂f/∂y at `y` into `jac` (cleared
+    /// by the caller) as rank-one terms. Linearly implicit integrators treat it
+    /// implicitly; explicit ones never ask. Default: nothing is stiff.
+    fn stiff_jacobian(&self, _t: f64, _y: &[f64], _jac: &mut LowRankJacobian) {}
 }
 
 /// One accepted step, with the derivatives at both ends (for Hermite interpolation).
@@ -65,6 +71,8 @@ pub trait StepObserver {
 pub struct IntegrationStats {
     pub steps: u64,
     pub rejected_steps: u64,
+    /// Contact onsets landed on (a step that closed a contact too deeply was retried).
+    pub onsets: u64,
     /// Steps retried to land on a contact onset instead of stepping through it.
     pub onset_retries: u64,
     pub rhs_evaluations: u64,

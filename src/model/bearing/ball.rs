@@ -12,7 +12,7 @@
 //! Ball j sits at φ_j = θ_c + 2πj/Z; the cage turns kinematically at
 //! `ω_c = ω_i (1 − D cos α₀/d_m)/2` (outer race not turning).
 
-use crate::model::component::{Component, ContactReport, PortLoad, RotorPort};
+use crate::model::component::{Component, ContactReport, PortLoad, RotorPort, StiffTerm};
 use crate::model::contact::{PointContact, RaceMotion, ShaftRaceContact};
 use crate::model::support::{Support, SupportLaw};
 use crate::model::thermal::BearingThermal;
@@ -283,5 +283,9 @@ impl Component for BallBearing {
             e += 0.5 * self.ball_mass * x[RACE_STATES + 2 * j + 1].powi(2);
         }
         e
+    }
+
+    fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        self.shaft.stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
     }
 }

@@ -9,7 +9,7 @@ pub use ball::{BallBearing, BallLoad, FatigueSettings};
 pub use drag_torque::DragTorque;
 pub use ring::RingBearing;
 
-use crate::model::component::{Component, ContactReport, PortLoad, RotorPort};
+use crate::model::component::{Component, ContactReport, PortLoad, RotorPort, StiffTerm};
 
 /// The auxiliary bearing types catcher knows, dispatched statically.
 #[derive(Debug, Clone)]
@@ -60,5 +60,8 @@ impl Component for AuxBearing {
     }
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64 {
         dispatch!(self, b => b.energy(port, x))
+    }
+    fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        dispatch!(self, b => b.stiff_terms(port, x, out))
     }
 }

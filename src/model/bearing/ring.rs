@@ -4,7 +4,7 @@
 //!
 //! States: `[u_y, u_z, v_y, v_z, ω]` of the race, then the support's own.
 
-use crate::model::component::{Component, ContactReport, PortLoad, RotorPort};
+use crate::model::component::{Component, ContactReport, PortLoad, RotorPort, StiffTerm};
 use crate::model::contact::{RaceMotion, ShaftRaceContact};
 use crate::model::support::{Support, SupportLaw};
 
@@ -87,5 +87,9 @@ impl Component for RingBearing {
             + self.mass * self.gravity * x[1]
             + self.shaft.contact.potential_energy(s.penetration)
             + self.support.potential_energy([x[0], x[1]], &x[OWN_STATES..])
+    }
+
+    fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        self.shaft.stiff_terms(port, x, self.mass, self.spin_inertia, out);
     }
 }

@@ -35,6 +35,20 @@ impl LineContact {
         (elastic * (1.0 + 1.5 * self.damping * rate)).max(0.0)
     }
 
+    /// Partial derivatives (∂F_N/∂δ, ∂F_N/∂δ̇) of [`LineContact::normal_force`], N/m and N·s/m;
+    /// zero where the force is zero (apart, or the damped force would pull).
+    pub fn normal_force_partials(&self, penetration: f64, rate: f64) -> (f64, f64) {
+        if penetration <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let factor = 1.0 + 1.5 * self.damping * rate;
+        if factor <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let elastic = self.stiffness * penetration.powf(LINE_CONTACT_EXPONENT);
+        (LINE_CONTACT_EXPONENT * elastic / penetration * factor, 1.5 * self.damping * elastic)
+    }
+
     /// Elastic energy stored at penetration δ: ∫ K_l δ^(10/9) dδ = (9/19) K_l δ^(19/9), J.
     pub fn potential_energy(&self, penetration: f64) -> f64 {
         if penetration <= 0.0 {

@@ -2,7 +2,7 @@
 //! Hertzian line contact (eq. 22) with Stribeck friction (eqs. 24–27). Shared
 //! by every auxiliary-bearing type whose race the shaft touches.
 
-use crate::model::component::{ContactReport, RotorPort};
+use crate::model::component::{ContactReport, RotorPort, StiffTerm};
 
 use super::line_contact::LineContact;
 use super::stribeck::StribeckFriction;
@@ -104,6 +104,57 @@ impl ShaftRaceContact {
             viscous_drag_power: 0.0,
             temperature_rises,
         }
+    }
+
+    /// The contact's stiff Jacobian as two rank-one terms, for a race whose states
+    /// start `[u_y, u_z, v_y, v_z, ω]` ([`RaceMotion::from_states`]) with radial
+    /// mass `race_mass` and spin inertia `race_inertia`:
+    /// - the normal force, `∇F_N = k_N ∇δ + c_N ∇δ̇` (eq. 22), pushing the shaft
+    ///   along −n and the race along +n;
+    /// - the friction force, `∇F_f = μ ∇F_N + μ'(s) F_N ∇s` (eqs. 25–27), with
+    ///   the slip `s = t·(v_shaft − v_race) + Ω R_r − ω R_b`, acting on the shaft
+    ///   along −t and against its spin, on the race along +t and with its spin.
+    ///
+    /// The turning of n with the relative position (terms of order F_N/e) is left
+    /// out: a W-method keeps its order with any approximation of the Jacobian.
+    pub fn stiff_terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, out: &mut Vec<StiffTerm>) {
+        let race = RaceMotion::from_states(x);
+        let s = self.evaluate(port, &race);
+        if s.normal_force <= 0.0 {
+            return;
+        }
+        let (n, t) = (s.normal, [-s.normal[1], s.normal[0]]);
+        let dv = [port.velocity[0] - race.velocity[0], port.velocity[1] - race.velocity[1]];
+        let rate = dv[0] * n[0] + dv[1] * n[1];
+        let (k_n, c_n) = self.contact.normal_force_partials(s.penetration, rate);
+        let (r_r, r_b) = (self.shaft_radius, self.race_radius());
+        out.push(StiffTerm {
+            d_position: [k_n * n[0], k_n * n[1]],
+            d_velocity: [c_n * n[0], c_n * n[1]],
+            d_spin: 0.0,
+            d_states: [(0, -k_n * n[0]), (1, -k_n * n[1]), (2, -c_n * n[0]), (3, -c_n * n[1]), (0, 0.0), (0, 0.0)],
+            port_force: [-n[0], -n[1]],
+            spin_torque: 0.0,
+            rates: [(2, n[0] / race_mass), (3, n[1] / race_mass), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
+        });
+        let mu = self.friction.coefficient(s.slip);
+        let slope = self.friction.slope(s.slip) * s.normal_force;
+        out.push(StiffTerm {
+            d_position: [mu * k_n * n[0], mu * k_n * n[1]],
+            d_velocity: [mu * c_n * n[0] + slope * t[0], mu * c_n * n[1] + slope * t[1]],
+            d_spin: slope * r_r,
+            d_states: [
+                (0, -mu * k_n * n[0]),
+                (1, -mu * k_n * n[1]),
+                (2, -mu * c_n * n[0] - slope * t[0]),
+                (3, -mu * c_n * n[1] - slope * t[1]),
+                (4, -slope * r_b),
+                (0, 0.0),
+            ],
+            port_force: [-t[0], -t[1]],
+            spin_torque: -r_r,
+            rates: [(2, t[0] / race_mass), (3, t[1] / race_mass), (4, r_b / race_inertia), (0, 0.0), (0, 0.0), (0, 0.0)],
+        });
     }
 
     /// Signed gap, m: positive while apart.

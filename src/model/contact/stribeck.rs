@@ -23,6 +23,18 @@ impl StribeckFriction {
             * (self.epsilon_f * v).atan()
             * ((self.mu_static - self.mu_dynamic) / (1.0 + self.delta_f * v.abs()) + self.mu_dynamic)
     }
+
+    /// Slope dμ/dv of eq. (25), s/m: `(2/π)[ε_f/(1 + ε_f² v²) g(v) + arctan(ε_f v) g'(v)]`
+    /// with `g = (μ_s − μ_d)/(1 + δ_f|v|) + μ_d`. At v = 0 it is `(2/π) ε_f μ_s`: the
+    /// stiffness of the stick phase.
+    pub fn slope(&self, v: f64) -> f64 {
+        let spread = self.mu_static - self.mu_dynamic;
+        let denom = 1.0 + self.delta_f * v.abs();
+        let g = spread / denom + self.mu_dynamic;
+        let dg = -spread * self.delta_f * v.signum() / (denom * denom);
+        let ev = self.epsilon_f * v;
+        std::f64::consts::FRAC_2_PI * (self.epsilon_f / (1.0 + ev * ev) * g + ev.atan() * dg)
+    }
 }
 
 #[cfg(test)]
@@ -38,5 +50,17 @@ mod tests {
         // Near zero slip the coefficient peaks close to μ_s (Fig. 8).
         let peak = (1..2000).map(|i| f.coefficient(i as f64 * 1e-5)).fold(0.0, f64::max);
         assert!(peak > 0.19 && peak < 0.2, "{peak}");
+    }
+
+    #[test]
+    fn slope_is_the_derivative_of_the_coefficient() {
+        let f = StribeckFriction { mu_static: 0.45, mu_dynamic: 0.35, epsilon_f: 1e4, delta_f: 1.0 };
+        assert!((f.slope(0.0) - std::f64::consts::FRAC_2_PI * 1e4 * 0.45).abs() < 1e-9);
+        for v in [-2.0, -1e-3, -3e-5, 2e-5, 4e-4, 0.7, 30.0] {
+            let dv = 1e-9 * (1.0 + v.abs());
+            let numeric = (f.coefficient(v + dv) - f.coefficient(v - dv)) / (2.0 * dv);
+            let rel = (f.slope(v) - numeric).abs() / numeric.abs().max(1e-3);
+            assert!(rel < 1e-5, "v = {v}: {} vs {numeric}", f.slope(v));
+        }
     }
 }
