@@ -164,6 +164,12 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
             max_step: positive("solver.max_step_s", s.max_step_s)?,
             ..RosenbrockW::default()
         }),
+        Method::Ros2 => Integrator::RosenbrockW(RosenbrockW {
+            tableau: crate::sim::ROS2,
+            tolerance: in_range("solver.tolerance", s.tolerance, 1e-12, 1e-2)?,
+            max_step: positive("solver.max_step_s", s.max_step_s)?,
+            ..RosenbrockW::default()
+        }),
     };
     let settings = SolverSettings {
         integrator,

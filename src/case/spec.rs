@@ -455,6 +455,8 @@ pub enum Method {
     Rk4,
     /// Linearly implicit Rosenbrock-W 3(2): contact stiffness and the friction slope implicit.
     Ros34pw2,
+    /// Linearly implicit Rosenbrock-W 2(1), the same stiff terms implicit.
+    Ros2,
 }
 
 /// Integrator settings.

@@ -47,23 +47,27 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let case = catcher::case::load(&a.case, &overrides)?;
 
-    // Cost of one right-hand side, measured in isolation on the initial state,
-    // and its split: the rotor alone, with the bearings' mechanics, with heat.
-    let rhs_cost = |model: catcher::sim::DropModel| {
-        let system = DropSystem::new(model, case.settings.modal_cutoff_hz);
-        let y = system.initial_state();
-        let mut dy = vec![0.0; system.dim()];
-        let n_rhs = 200_000;
+    // The drop itself, then the cost of one right-hand side measured in isolation
+    // at its last state (in contact for the whirl cases), and its split: the rotor
+    // alone, with the bearings' mechanics, with heat.
+    let system = DropSystem::new(case.model.clone(), case.settings.modal_cutoff_hz);
+    let result = simulate_drop(&case.name, case.model.clone(), &case.settings, &mut |_| {});
+    let y_end = result.final_state.clone();
+    let rhs_cost = |model: catcher::sim::DropModel, at_end: bool| {
+        let sys = DropSystem::new(model, case.settings.modal_cutoff_hz);
+        let y = if at_end { y_end.clone() } else { sys.initial_state() };
+        let mut dy = vec![0.0; sys.dim()];
+        let n_rhs = if std::env::var_os("X_PROFILE").is_some() { 10 } else { 50_000 };
         let t0 = Instant::now();
         for i in 0..n_rhs {
-            system.rhs(i as f64 * 1e-9, std::hint::black_box(&y), &mut dy);
+            sys.rhs(i as f64 * 1e-9, std::hint::black_box(&y), &mut dy);
             std::hint::black_box(&dy);
         }
         t0.elapsed().as_secs_f64() / n_rhs as f64 * 1e9
     };
-    let system = DropSystem::new(case.model.clone(), case.settings.modal_cutoff_hz);
-    let rhs_ns = rhs_cost(case.model.clone());
-    let rotor_ns = rhs_cost(catcher::sim::DropModel { bearings: vec![], ..case.model.clone() });
+    let rhs_ns = rhs_cost(case.model.clone(), true);
+    let rest_ns = rhs_cost(case.model.clone(), false);
+    let rotor_ns = rhs_cost(catcher::sim::DropModel { bearings: vec![], ..case.model.clone() }, false);
     let mut cold = case.model.clone();
     let mut has_heat = false;
     for b in &mut cold.bearings {
@@ -72,13 +76,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             ball.thermal = None;
         }
     }
-    let mechanics_ns = if has_heat { rhs_cost(cold) } else { rhs_ns };
+    let mechanics_ns = if has_heat { rhs_cost(cold, false) } else { rest_ns };
     // Life bookkeeping per accepted step.
-    let y0 = system.initial_state();
     let mut life_ns = 0.0;
     for (i, b) in case.model.bearings.iter().enumerate() {
         if let Some(mut tracker) = catcher::life::damage_tracker(b) {
-            let x = system.bearing_states(&y0, i).to_vec();
+            let x = system.bearing_states(&y_end, i).to_vec();
             let n = 100_000;
             let t0 = Instant::now();
             for k in 0..n {
@@ -88,7 +91,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
     }
 
-    let result = simulate_drop(&case.name, case.model.clone(), &case.settings, &mut |_| {});
     let s = &result.summary;
     let per_s = |v: f64| v / s.simulated_time_s;
     let figures = serde_json::json!({
@@ -102,8 +104,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "steps_per_simulated_s": per_s(s.steps as f64),
         "rhs_evaluations_per_simulated_s": per_s(s.rhs_evaluations as f64),
         "rhs_time_ns": rhs_ns,
+        "rhs_time_at_drop_ns": rest_ns,
         "rhs_share_of_wall": s.rhs_evaluations as f64 * rhs_ns * 1e-9 / s.wall_time_s,
-        "rhs_split_ns": {"rotor": rotor_ns, "bearing_mechanics": mechanics_ns - rotor_ns, "thermal": rhs_ns - mechanics_ns},
+        "rhs_split_ns": {"rotor": rotor_ns, "bearing_mechanics": mechanics_ns - rotor_ns, "thermal": rest_ns - mechanics_ns},
         "life_bookkeeping_ns_per_step": life_ns,
         "status": s.status,
     });
@@ -116,13 +119,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         println!("wall per simulated second {:.3} s", per_s(s.wall_time_s));
         println!("steps per simulated s     {:.0}", per_s(s.steps as f64));
         println!("RHS evals per simulated s {:.0}", per_s(s.rhs_evaluations as f64));
-        println!("time per RHS evaluation   {rhs_ns:.0} ns");
+        println!("time per RHS evaluation   {rhs_ns:.0} ns (at the last state; {rest_ns:.0} ns at the drop)");
         println!("RHS share of wall time    {:.0} %", 100.0 * figures["rhs_share_of_wall"].as_f64().unwrap_or(0.0));
         println!(
-            "RHS split                 rotor {:.0} ns, bearing mechanics {:.0} ns, thermal {:.0} ns",
+            "RHS split at the drop     rotor {:.0} ns, bearing mechanics {:.0} ns, thermal {:.0} ns",
             rotor_ns,
             mechanics_ns - rotor_ns,
-            rhs_ns - mechanics_ns
+            rest_ns - mechanics_ns
         );
         println!(
             "life bookkeeping          {:.0} ns per step ({:.0} % of wall)",

@@ -69,6 +69,8 @@ pub struct DropResult {
     pub history: Vec<HistoryRecord>,
     /// Fatigue results per bearing (`None` for types without a fatigue model).
     pub damage: Vec<Option<DamageReport>>,
+    /// State at the last accepted step (the drop's end, or where it stopped).
+    pub final_state: Vec<f64>,
 }
 
 /// Simulates a drop. `progress` is called now and then with the simulated time.
@@ -400,7 +402,7 @@ impl<'a> Recorder<'a> {
             bearings,
             ambs,
         };
-        DropResult { summary, history: self.history, damage }
+        DropResult { summary, history: self.history, damage, final_state: self.last_y }
     }
 }
 

@@ -46,12 +46,7 @@ impl NodeReader {
     }
     #[inline]
     fn read(&self, eta: &[f64]) -> [f64; 2] {
-        let mut p = [0.0, 0.0];
-        for j in 0..eta.len() {
-            p[0] += self.y[j] * eta[j];
-            p[1] += self.z[j] * eta[j];
-        }
-        p
+        [dot4(&self.y, eta), dot4(&self.z, eta)]
     }
     /// Adds the modal force of a nodal force: `Φ_rowsᵀ F`.
     #[inline]
@@ -69,8 +64,8 @@ pub struct DropSystem {
     pub basis: ModalBasis,
     n_modes: usize,
     damping: Vec<f64>,
-    /// Modal gyroscopic matrix Φᵀ G Φ, row-major (m × m).
-    gyroscopic: Vec<f64>,
+    /// Modal gyroscopic matrix Φᵀ G Φ.
+    gyroscopic: DenseRows,
     gravity_load: Vec<f64>,
     polar_inertia: f64,
     bearing_readers: Vec<NodeReader>,
@@ -95,7 +90,7 @@ impl DropSystem {
         let m = basis.n_modes();
         let damping = modal_damping(&model.rotor.damping, &basis);
         let g = basis.project(&matrices.gyroscopic);
-        let gyroscopic: Vec<f64> = (0..m).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| g[(i, j)]).collect();
+        let gyroscopic = DenseRows::from_dense(&g);
         // Gravity: F = −g M e_z, projected.
         let n = model.rotor.n_dof();
         let ez = nalgebra::DVector::from_fn(n, |i, _| if i % 4 == Dof::Z as usize { 1.0 } else { 0.0 });
@@ -129,6 +124,7 @@ impl DropSystem {
     pub fn n_modes(&self) -> usize {
         self.n_modes
     }
+
 
     /// State at the instant the AMB lets go: rotor centred and at rest laterally,
     /// spinning at the drop speed; components in their initial state.
@@ -196,6 +192,45 @@ impl DropSystem {
     }
 }
 
+/// A small dense matrix by rows, multiplied with four independent partial sums
+/// (the sequential sum of an iterator is one long dependency chain).
+#[derive(Debug, Clone)]
+struct DenseRows {
+    n_cols: usize,
+    value: Vec<f64>,
+}
+
+impl DenseRows {
+    fn from_dense(a: &nalgebra::DMatrix<f64>) -> Self {
+        let value = (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |j| a[(i, j)])).collect();
+        Self { n_cols: a.ncols(), value }
+    }
+
+    #[inline]
+    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
+        dot4(&self.value[i * self.n_cols..(i + 1) * self.n_cols], x)
+    }
+}
+
+/// Dot product with four partial sums.
+#[inline]
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0; 4];
+    let chunks = n / 4;
+    for c in 0..chunks {
+        for l in 0..4 {
+            acc[l] += a[4 * c + l] * b[4 * c + l];
+        }
+    }
+    let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for k in 4 * chunks..n {
+        sum += a[k] * b[k];
+    }
+    sum
+}
+
 /// Rayleigh damping in modal space is diagonal: `α_M + α_K ω_j²` on the
 /// elastic modes, none on the rigid-body modes (`RayleighDamping::modal`).
 fn modal_damping(d: &RayleighDamping, basis: &ModalBasis) -> Vec<f64> {
@@ -248,8 +283,8 @@ impl OdeSystem for DropSystem {
         }
 
         // Stage 5: rotor, eq. (28) in modal coordinates.
-        for (j, g_row) in self.gyroscopic.chunks_exact(m).enumerate() {
-            let gyro: f64 = g_row.iter().zip(eta_dot).map(|(g, v)| g * v).sum();
+        for j in 0..m {
+            let gyro = self.gyroscopic.row_dot(j, eta_dot);
             modal_force[j] -= self.damping[j] * eta_dot[j] + omega * gyro + self.basis.omega2[j] * eta[j];
         }
     }

@@ -54,60 +54,100 @@ impl LowRankJacobian {
         &self.v[k * self.n..(k + 1) * self.n]
     }
 
-    /// `out += T x`.
-    pub fn apply_add(&self, x: &[f64], out: &mut [f64]) {
-        for k in 0..self.rank() {
-            let s = dot(self.v_col(k), x);
-            if s != 0.0 {
-                axpy(s, self.u_col(k), out);
+    /// `out[k] = v_k · x`: the state seen by each term.
+    pub fn project(&self, x: &[f64], out: &mut [f64]) {
+        for (k, o) in out.iter_mut().enumerate().take(self.rank()) {
+            *o = dot(self.v_col(k), x);
+        }
+    }
+
+    /// `out += Σ_k c_k u_k`.
+    pub fn expand_add(&self, c: &[f64], out: &mut [f64]) {
+        for (k, &ck) in c.iter().enumerate().take(self.rank()) {
+            if ck != 0.0 {
+                axpy(ck, self.u_col(k), out);
             }
         }
     }
 
+    /// `out += T x`.
+    pub fn apply_add(&self, x: &[f64], out: &mut [f64]) {
+        let mut c = vec![0.0; self.rank()];
+        self.project(x, &mut c);
+        self.expand_add(&c, out);
+    }
+
+    /// The r×r coupling `VᵀU` of the terms with one another.
+    pub fn coupling(&self) -> DMatrix<f64> {
+        let r = self.rank();
+        DMatrix::from_fn(r, r, |i, j| dot(self.v_col(i), self.u_col(j)))
+    }
+
     /// Factorises `W = I − hγ T` for the step at hand.
     pub fn shifted(&self, h_gamma: f64) -> ShiftedSolve<'_> {
-        let r = self.rank();
-        if r == 0 {
-            return ShiftedSolve { jac: self, h_gamma, lu: None, work: Vec::new() };
-        }
-        let small = DMatrix::from_fn(r, r, |i, j| {
-            let delta = if i == j { 1.0 } else { 0.0 };
-            delta - h_gamma * dot(self.v_col(i), self.u_col(j))
-        });
-        ShiftedSolve { jac: self, h_gamma, lu: Some(small.lu()), work: vec![0.0; r] }
+        let coupling = self.coupling();
+        ShiftedSolve { jac: self, h_gamma, small: SmallShift::new(&coupling, h_gamma) }
     }
 }
 
-/// `W⁻¹ = (I − hγ T)⁻¹` applied by Woodbury.
-pub struct ShiftedSolve<'a> {
-    jac: &'a LowRankJacobian,
-    h_gamma: f64,
+/// The r×r matrix `S = I_r − hγ VᵀU` of the Woodbury identity, factorised.
+#[derive(Debug, Clone)]
+pub struct SmallShift {
     lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
-    work: Vec<f64>,
+    rhs: DVector<f64>,
 }
 
-impl ShiftedSolve<'_> {
-    /// Whether `W` is singular (hγ hit an eigenvalue of T exactly); the step must be shortened.
+impl SmallShift {
+    /// Factorises `I − hγ C` for the coupling `C = VᵀU`.
+    pub fn new(coupling: &DMatrix<f64>, h_gamma: f64) -> Self {
+        let r = coupling.nrows();
+        if r == 0 {
+            return Self { lu: None, rhs: DVector::zeros(0) };
+        }
+        let s = DMatrix::identity(r, r) - coupling * h_gamma;
+        Self { lu: Some(s.lu()), rhs: DVector::zeros(r) }
+    }
+
+    /// Whether S is singular (hγ hit the inverse of an eigenvalue of T): shorten the step.
     pub fn is_singular(&self) -> bool {
         self.lu.as_ref().is_some_and(|lu| !lu.is_invertible())
     }
 
-    /// Overwrites `x` with `W⁻¹ x`. Returns false if `W` is singular.
-    pub fn solve_in_place(&mut self, x: &mut [f64]) -> bool {
+    /// Overwrites `z` with `S⁻¹ z`. Returns false if S is singular.
+    pub fn solve_in_place(&mut self, z: &mut [f64]) -> bool {
         let Some(lu) = &self.lu else {
             return true;
         };
-        let r = self.jac.rank();
-        for k in 0..r {
-            self.work[k] = dot(self.jac.v_col(k), x);
-        }
-        let mut z = DVector::from_column_slice(&self.work);
-        if !lu.solve_mut(&mut z) {
+        self.rhs.as_mut_slice().copy_from_slice(z);
+        if !lu.solve_mut(&mut self.rhs) {
             return false;
         }
-        for k in 0..r {
-            axpy(self.h_gamma * z[k], self.jac.u_col(k), x);
+        z.copy_from_slice(self.rhs.as_slice());
+        true
+    }
+}
+
+/// `W⁻¹ = (I − hγ T)⁻¹ = I + hγ U S⁻¹ Vᵀ` applied to full state vectors.
+pub struct ShiftedSolve<'a> {
+    jac: &'a LowRankJacobian,
+    h_gamma: f64,
+    small: SmallShift,
+}
+
+impl ShiftedSolve<'_> {
+    pub fn is_singular(&self) -> bool {
+        self.small.is_singular()
+    }
+
+    /// Overwrites `x` with `W⁻¹ x`. Returns false if `W` is singular.
+    pub fn solve_in_place(&mut self, x: &mut [f64]) -> bool {
+        let mut z = vec![0.0; self.jac.rank()];
+        self.jac.project(x, &mut z);
+        if !self.small.solve_in_place(&mut z) {
+            return false;
         }
+        z.iter_mut().for_each(|v| *v *= self.h_gamma);
+        self.jac.expand_add(&z, x);
         true
     }
 }

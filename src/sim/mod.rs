@@ -24,7 +24,7 @@ pub use low_rank::{LowRankJacobian, ShiftedSolve};
 pub use modal_basis::ModalBasis;
 pub use ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver};
 pub use rk4::Rk4;
-pub use rosenbrock::{ROS34PW2, RosenbrockTableau, RosenbrockW};
+pub use rosenbrock::{ROS2, ROS34PW2, RosenbrockTableau, RosenbrockW};
 pub use step_control::PiController;
 pub use summary::{AmbSummary, BearingSummary, DropStatus, DropSummary};
 pub use whirl::{BackwardWhirlDetector, whirl_rate};

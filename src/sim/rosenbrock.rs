@@ -16,7 +16,7 @@
 //! are landed on as in DOPRI5 ([`super::onset`]). Dense output for observers is
 //! the cubic Hermite interpolant of the step's ends.
 
-use super::low_rank::LowRankJacobian;
+use super::low_rank::{LowRankJacobian, SmallShift};
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
 use super::onset::OnsetLocator;
 use super::step_control::PiController;
@@ -59,6 +59,20 @@ pub const ROS34PW2: RosenbrockTableau = RosenbrockTableau {
     error_order: 3.0,
 };
 
+/// ROS2 (Verwer, Spee, Blom & Hundsdorfer, *SIAM J. Sci. Comput.* 20, 1999):
+/// two stages, order 2 for any T, L-stable with γ = 1 − 1/√2; the embedded
+/// estimate is the linearly implicit Euler step (order 1).
+pub const ROS2: RosenbrockTableau = RosenbrockTableau {
+    name: "ros2",
+    stages: 2,
+    gamma: 1.0 - std::f64::consts::FRAC_1_SQRT_2,
+    alpha: [[0.0; 4], [1.0, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
+    gamma_off: [[0.0; 4], [-2.0 * (1.0 - std::f64::consts::FRAC_1_SQRT_2), 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
+    b: [0.5, 0.5, 0.0, 0.0],
+    b_hat: [1.0, 0.0, 0.0, 0.0],
+    error_order: 2.0,
+};
+
 /// Settings of the Rosenbrock-W integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RosenbrockW {
@@ -77,7 +91,14 @@ pub struct RosenbrockW {
 
 impl Default for RosenbrockW {
     fn default() -> Self {
-        Self { tableau: ROS34PW2, tolerance: 1e-6, max_step: 5e-5, initial_step: 1e-7, min_step: 1e-14, onset_tolerance: 1e-3 }
+        Self {
+            tableau: ROS34PW2,
+            tolerance: 1e-6,
+            max_step: 5e-5,
+            initial_step: 1e-7,
+            min_step: 1e-14,
+            onset_tolerance: 1e-3,
+        }
     }
 }
 
@@ -100,7 +121,7 @@ impl RosenbrockW {
         let mut f0 = vec![0.0; n];
         let mut f1 = vec![0.0; n];
         let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; ns];
-        let (mut y_stage, mut y_new, mut coupled, mut rhs) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut y_stage, mut y_new, mut rhs) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut jac = LowRankJacobian::new(n);
         let n_ev = sys.n_events();
         let (mut ev_old, mut ev_new) = (vec![0.0; n_ev], vec![0.0; n_ev]);
@@ -113,58 +134,89 @@ impl RosenbrockW {
         stats.rhs_evaluations += 1;
         let mut h = self.initial_step.min(self.max_step);
         let mut onset_tries = 0;
-        let mut jacobian_at = f64::NAN;
+        let mut jacobian_fresh = false;
+        // The Woodbury algebra is done in the r-dimensional space of the stiff
+        // terms: C = VᵀU, q_j = Vᵀk_j, so a stage costs r dot products and r axpys.
+        let mut coupling = nalgebra::DMatrix::<f64>::zeros(0, 0);
+        let mut q: Vec<Vec<f64>> = vec![Vec::new(); ns];
+        let (mut c, mut p, mut z, mut w) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut err_vec = vec![0.0; n];
 
         while t < t_end {
             let h_try = h.min(self.max_step).min(t_end - t);
-            if jacobian_at != t {
+            if !jacobian_fresh {
                 jac.clear();
                 sys.stiff_jacobian(t, &y, &mut jac);
-                jacobian_at = t;
+                jacobian_fresh = true;
+                coupling = jac.coupling();
+                let r = jac.rank();
+                for qj in q.iter_mut() {
+                    qj.resize(r, 0.0);
+                }
+                for v in [&mut c, &mut p, &mut z, &mut w] {
+                    v.resize(r, 0.0);
+                }
             }
-            let mut solve = jac.shifted(h_try * tab.gamma);
-            let mut singular = solve.is_singular();
+            let r = jac.rank();
+            let mut small = SmallShift::new(&coupling, h_try * tab.gamma);
+            let mut singular = small.is_singular();
             for i in 0..ns {
-                // Stage state and the coupling Σ γ_ij k_j.
                 y_stage.copy_from_slice(&y);
-                coupled.fill(0.0);
-                let mut any_coupling = false;
                 for j in 0..i {
-                    let (a, g) = (tab.alpha[i][j], tab.gamma_off[i][j]);
+                    let a = tab.alpha[i][j];
                     if a != 0.0 {
                         axpy(a, &k[j], &mut y_stage);
                     }
-                    if g != 0.0 {
-                        axpy(g, &k[j], &mut coupled);
-                        any_coupling = true;
+                }
+                let f = if i == 0 {
+                    &f0
+                } else {
+                    let cst: f64 = tab.alpha[i][..i].iter().sum();
+                    sys.rhs(t + cst * h_try, &y_stage, &mut rhs);
+                    stats.rhs_evaluations += 1;
+                    &rhs
+                };
+                let ki = &mut k[i];
+                for (kv, fv) in ki.iter_mut().zip(f.iter()) {
+                    *kv = h_try * fv;
+                }
+                if r > 0 {
+                    c.fill(0.0);
+                    for j in 0..i {
+                        let g = tab.gamma_off[i][j];
+                        if g != 0.0 {
+                            for (cv, qv) in c.iter_mut().zip(&q[j]) {
+                                *cv += g * qv;
+                            }
+                        }
+                    }
+                    jac.project(f, &mut p);
+                    for a in 0..r {
+                        let cc: f64 = (0..r).map(|b| coupling[(a, b)] * c[b]).sum();
+                        z[a] = h_try * (p[a] + cc);
+                    }
+                    singular |= !small.solve_in_place(&mut z);
+                    for a in 0..r {
+                        w[a] = h_try * c[a] + h_try * tab.gamma * z[a];
+                    }
+                    jac.expand_add(&w, ki);
+                    for a in 0..r {
+                        let cw: f64 = (0..r).map(|b| coupling[(a, b)] * w[b]).sum();
+                        q[i][a] = h_try * p[a] + cw;
                     }
                 }
-                if i == 0 {
-                    rhs.copy_from_slice(&f0);
-                } else {
-                    let c: f64 = tab.alpha[i][..i].iter().sum();
-                    sys.rhs(t + c * h_try, &y_stage, &mut rhs);
-                    stats.rhs_evaluations += 1;
-                }
-                if any_coupling {
-                    jac.apply_add(&coupled, &mut rhs);
-                }
-                for v in rhs.iter_mut() {
-                    *v *= h_try;
-                }
-                singular |= !solve.solve_in_place(&mut rhs);
-                k[i].copy_from_slice(&rhs);
             }
 
-            let mut err2 = 0.0;
             y_new.copy_from_slice(&y);
+            err_vec.fill(0.0);
             for (i, ki) in k.iter().enumerate() {
                 axpy(tab.b[i], ki, &mut y_new);
+                axpy(tab.b[i] - tab.b_hat[i], ki, &mut err_vec);
             }
+            let mut err2 = 0.0;
             for idx in 0..n {
-                let e: f64 = (0..ns).map(|i| (tab.b[i] - tab.b_hat[i]) * k[i][idx]).sum();
                 let sc = self.tolerance * (scales[idx] + y[idx].abs().max(y_new[idx].abs()));
-                err2 += (e / sc).powi(2);
+                err2 += (err_vec[idx] / sc).powi(2);
             }
             let err = (err2 / n as f64).sqrt();
 
@@ -220,6 +272,15 @@ impl RosenbrockW {
                 break;
             }
             h = control.accepted(h_try, err);
+            jacobian_fresh = false;
+            if std::env::var_os("X_TRACE").is_some() {
+                let mut worst = (0, 0.0);
+                for idx in 0..n {
+                    let sc = self.tolerance * (scales[idx] + y[idx].abs());
+                    if (err_vec[idx] / sc).abs() > worst.1 { worst = (idx, (err_vec[idx] / sc).abs()); }
+                }
+                eprintln!("T {t:.6} {h_try:.3e} {err:.3} {} {}", jac.rank(), worst.0);
+            }
         }
         Ok(stats)
     }
@@ -229,5 +290,142 @@ impl RosenbrockW {
 fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += a * xi;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `ẍ + c ẋ + ω² x = 0` as `[x, v]`: a linear oscillator with a stiff damper.
+    /// The damper is the rank-one stiff term `u vᵀ` with `u = e_v`, `v = −c e_v`;
+    /// `t_factor` scales the T handed to the integrator (1: exact).
+    struct StiffDamper {
+        c: f64,
+        omega: f64,
+        t_factor: f64,
+    }
+    impl OdeSystem for StiffDamper {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[1];
+            dy[1] = -self.c * y[1] - self.omega * self.omega * y[0];
+        }
+        fn scales(&self) -> Vec<f64> {
+            vec![1.0, 1.0]
+        }
+        fn stiff_jacobian(&self, _t: f64, _y: &[f64], jac: &mut LowRankJacobian) {
+            if self.t_factor != 0.0 {
+                let (u, v) = jac.push();
+                u[1] = 1.0;
+                v[1] = -self.c * self.t_factor;
+            }
+        }
+    }
+
+    /// Eigenvalues (slow, fast) of the overdamped oscillator.
+    fn eigenvalues(sys: &StiffDamper) -> (f64, f64) {
+        let d = (0.25 * sys.c * sys.c - sys.omega * sys.omega).sqrt();
+        (-0.5 * sys.c + d, -0.5 * sys.c - d)
+    }
+
+    /// Closed form of the overdamped oscillator from x = 1, v = 0.
+    fn exact(sys: &StiffDamper, t: f64) -> f64 {
+        let (l1, l2) = eigenvalues(sys);
+        (l2 * (l1 * t).exp() - l1 * (l2 * t).exp()) / (l2 - l1)
+    }
+
+    struct Last(Vec<f64>);
+    impl StepObserver for Last {
+        fn observe(&mut self, s: &Step) -> Control {
+            self.0 = s.y1.to_vec();
+            Control::Continue
+        }
+    }
+
+    /// Fixed steps of size h: the error control never rejects (huge tolerance)
+    /// and the step never grows past `max_step`.
+    fn fixed_step_error(tableau: RosenbrockTableau, sys: &StiffDamper, h: f64, t_end: f64) -> f64 {
+        let method = RosenbrockW { tableau, tolerance: 1e12, max_step: h, initial_step: h, ..RosenbrockW::default() };
+        let mut last = Last(vec![]);
+        let stats = method.integrate(sys, 0.0, &[1.0, 0.0], t_end, &mut last).unwrap();
+        assert_eq!(stats.rejected_steps, 0);
+        (last.0[0] - exact(sys, t_end)).abs()
+    }
+
+    fn observed_order(tableau: RosenbrockTableau, sys: &StiffDamper, h: f64, t_end: f64) -> f64 {
+        let e1 = fixed_step_error(tableau, sys, h, t_end);
+        let e2 = fixed_step_error(tableau, sys, h / 2.0, t_end);
+        (e1 / e2).log2()
+    }
+
+    #[test]
+    fn ros34pw2_is_third_order_on_a_mildly_stiff_oscillator() {
+        // Non-stiff regime, exact T: classical order 3.
+        let sys = StiffDamper { c: 3.0, omega: 1.0, t_factor: 1.0 };
+        let p = observed_order(ROS34PW2, &sys, 0.1, 2.0);
+        assert!((p - 3.0).abs() < 0.3, "order {p}");
+    }
+
+    #[test]
+    fn ros34pw2_keeps_third_order_with_a_wrong_or_missing_jacobian() {
+        // The W-method property: any T, here half the true damper and none at all.
+        for t_factor in [0.5, 0.0] {
+            let sys = StiffDamper { c: 3.0, omega: 1.0, t_factor };
+            let p = observed_order(ROS34PW2, &sys, 0.1, 2.0);
+            assert!((p - 3.0).abs() < 0.35, "T factor {t_factor}: order {p}");
+        }
+    }
+
+    #[test]
+    fn ros2_is_second_order_for_any_jacobian() {
+        for t_factor in [1.0, 0.5, 0.0] {
+            let sys = StiffDamper { c: 3.0, omega: 1.0, t_factor };
+            let p = observed_order(ROS2, &sys, 0.05, 2.0);
+            assert!((p - 2.0).abs() < 0.2, "T factor {t_factor}: order {p}");
+        }
+    }
+
+    #[test]
+    fn a_stiff_damper_in_t_is_stable_at_steps_far_beyond_the_explicit_limit() {
+        // c = 1e6 1/s: an explicit method needs h < ~3e-6 s. With the damper in T,
+        // 1000× that step is stable and the slow mode (λ ≈ −ω²/c) is followed,
+        // started on it (from rest, the first step's error in the 1 µs boundary
+        // layer is O(h), a known order reduction that then decays with the mode).
+        let stiff = StiffDamper { c: 1e6, omega: 1e3, t_factor: 1.0 };
+        let h = 2e-3;
+        let (slow, _) = eigenvalues(&stiff);
+        let method = RosenbrockW { tolerance: 1e12, max_step: h, initial_step: h, ..RosenbrockW::default() };
+        let mut last = Last(vec![]);
+        method.integrate(&stiff, 0.0, &[1.0, slow], 2.0, &mut last).unwrap();
+        let rel = (last.0[0] / (slow * 2.0).exp() - 1.0).abs();
+        assert!(rel < 5e-6, "relative error {rel}");
+        // The same step without T diverges: the implicitness is what buys it.
+        let explicit = StiffDamper { t_factor: 0.0, ..stiff };
+        let mut last = Last(vec![]);
+        let blew_up = match method.integrate(&explicit, 0.0, &[1.0, slow], 0.02, &mut last) {
+            Err(_) => true,
+            Ok(_) => !last.0[0].is_finite() || last.0[0].abs() > 1e6,
+        };
+        assert!(blew_up, "explicit treatment of c h = 2000 must not be stable");
+    }
+
+    #[test]
+    fn adaptive_error_follows_the_tolerance() {
+        let sys = StiffDamper { c: 1e5, omega: 300.0, t_factor: 1.0 };
+        let run = |tol: f64| {
+            let method = RosenbrockW { tolerance: tol, max_step: 1.0, ..RosenbrockW::default() };
+            let mut last = Last(vec![]);
+            let stats = method.integrate(&sys, 0.0, &[1.0, 0.0], 0.05, &mut last).unwrap();
+            ((last.0[0] - exact(&sys, 0.05)).abs(), stats)
+        };
+        let (e1, s1) = run(1e-4);
+        let (e2, s2) = run(1e-7);
+        assert!(e1 < 1e-3 && e2 < e1 / 50.0, "{e1} {e2}");
+        // Steps grow like tol^(-1/3), far from the stiff limit (c·h ≫ 1).
+        assert!(s2.steps > s1.steps && s2.steps < 20 * s1.steps, "{} {}", s1.steps, s2.steps);
+        assert!(s1.steps < 200, "{} steps: the step is limited by stiffness, not accuracy", s1.steps);
     }
 }

@@ -56,7 +56,7 @@ mod tests {
     fn slope_is_the_derivative_of_the_coefficient() {
         let f = StribeckFriction { mu_static: 0.45, mu_dynamic: 0.35, epsilon_f: 1e4, delta_f: 1.0 };
         assert!((f.slope(0.0) - std::f64::consts::FRAC_2_PI * 1e4 * 0.45).abs() < 1e-9);
-        for v in [-2.0, -1e-3, -3e-5, 2e-5, 4e-4, 0.7, 30.0] {
+        for v in [-2.0f64, -1e-3, -3e-5, 2e-5, 4e-4, 0.7, 30.0] {
             let dv = 1e-9 * (1.0 + v.abs());
             let numeric = (f.coefficient(v + dv) - f.coefficient(v - dv)) / (2.0 * dv);
             let rel = (f.slope(v) - numeric).abs() / numeric.abs().max(1e-3);
