@@ -9,7 +9,14 @@ use crate::model::contact::{LineContact, PointContact, ShaftRaceContact, Stribec
 use crate::model::material::Material;
 use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor, TimoshenkoElement};
 use crate::model::support::{LinearMount, Support};
-use crate::sim::{Dopri5, DropModel, Integrator, Rk4, RosenbrockW, SolverSettings};
+use crate::sim::{Dopri5, DropModel, Integrator, ROS2, ROS34PW2, Rk4, RosenbrockW, SolverSettings};
+
+/// Default tolerances: each holds peak force, whirl-phase mean force and minimum
+/// whirl frequency within 1 % of a reference at 1e-8 on the shipped cases
+/// (docs/validation.md, "Integrators").
+pub const DOPRI5_TOLERANCE: f64 = 1e-7;
+pub const ROS34PW2_TOLERANCE: f64 = 3e-6;
+pub const ROS2_TOLERANCE: f64 = 1e-4;
 
 use super::bearing_catalogue::{self, BallGeometry};
 use super::error::CaseError;
@@ -152,24 +159,30 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
     let drop_speed = non_negative("drop.speed_rpm", spec.drop.speed_rpm)? * RPM;
     let duration = positive("drop.duration_s", spec.drop.duration_s)?;
     let s = &spec.solver;
-    let integrator = match s.method {
-        Method::Dopri5 => Integrator::Dopri5(Dopri5 {
-            tolerance: in_range("solver.tolerance", s.tolerance, 1e-12, 1e-2)?,
+    let has_ball = bearings.iter().any(|b| matches!(b, AuxBearing::Ball(_)));
+    let method = match s.method {
+        Method::Auto if has_ball => Method::Dopri5,
+        Method::Auto => Method::Ros34pw2,
+        m => m,
+    };
+    let tolerance = |default: f64| in_range("solver.tolerance", s.tolerance.unwrap_or(default), 1e-12, 1e-2);
+    let rosenbrock = |tableau, default| -> Result<Integrator, CaseError> {
+        Ok(Integrator::RosenbrockW(RosenbrockW {
+            tableau,
+            tolerance: tolerance(default)?,
+            max_step: positive("solver.max_step_s", s.max_step_s)?,
+            ..RosenbrockW::default()
+        }))
+    };
+    let integrator = match method {
+        Method::Dopri5 | Method::Auto => Integrator::Dopri5(Dopri5 {
+            tolerance: tolerance(DOPRI5_TOLERANCE)?,
             max_step: positive("solver.max_step_s", s.max_step_s)?,
             ..Dopri5::default()
         }),
         Method::Rk4 => Integrator::Rk4(Rk4 { step: positive("solver.rk4_step_s", s.rk4_step_s)? }),
-        Method::Ros34pw2 => Integrator::RosenbrockW(RosenbrockW {
-            tolerance: in_range("solver.tolerance", s.tolerance, 1e-12, 1e-2)?,
-            max_step: positive("solver.max_step_s", s.max_step_s)?,
-            ..RosenbrockW::default()
-        }),
-        Method::Ros2 => Integrator::RosenbrockW(RosenbrockW {
-            tableau: crate::sim::ROS2,
-            tolerance: in_range("solver.tolerance", s.tolerance, 1e-12, 1e-2)?,
-            max_step: positive("solver.max_step_s", s.max_step_s)?,
-            ..RosenbrockW::default()
-        }),
+        Method::Ros34pw2 => rosenbrock(ROS34PW2, ROS34PW2_TOLERANCE)?,
+        Method::Ros2 => rosenbrock(ROS2, ROS2_TOLERANCE)?,
     };
     let settings = SolverSettings {
         integrator,

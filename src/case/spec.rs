@@ -448,8 +448,12 @@ pub struct DropSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
-    /// Explicit Dormand–Prince 5(4).
+    /// The method measured fastest at equal accuracy for the case's bearings:
+    /// `ros34pw2` for ring ABs, `dopri5` when a ball-by-ball AB is in the case
+    /// (README, "Measured performance").
     #[default]
+    Auto,
+    /// Explicit Dormand–Prince 5(4).
     Dopri5,
     /// Fixed-step classical RK4 (reference runs).
     Rk4,
@@ -465,9 +469,11 @@ pub enum Method {
 pub struct SolverSpec {
     #[serde(default)]
     pub method: Method,
-    /// Relative error tolerance of the adaptive methods (absolute: tolerance × state scale).
-    #[serde(default = "default_tolerance")]
-    pub tolerance: f64,
+    /// Relative error tolerance of the adaptive methods (absolute: tolerance ×
+    /// state scale). Default per method, each shown to hold every drop metric
+    /// within 1 % of a converged reference: dopri5 1e-7, ros34pw2 3e-6, ros2 1e-4.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
     /// Largest step of the adaptive methods, s.
     #[serde(default = "default_max_step")]
     pub max_step_s: f64,
@@ -485,8 +491,8 @@ pub struct SolverSpec {
 impl Default for SolverSpec {
     fn default() -> Self {
         Self {
-            method: Method::Dopri5,
-            tolerance: default_tolerance(),
+            method: Method::Auto,
+            tolerance: None,
             max_step_s: default_max_step(),
             rk4_step_s: default_rk4_step(),
             modal_cutoff_hz: default_cutoff(),
@@ -542,9 +548,6 @@ fn default_housing_c() -> f64 {
 }
 fn default_gravity() -> f64 {
     crate::model::STANDARD_GRAVITY
-}
-fn default_tolerance() -> f64 {
-    1e-6
 }
 fn default_max_step() -> f64 {
     5e-5

@@ -26,6 +26,11 @@ pub struct Args {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+    /// Time the explicit (dopri5) and the linearly implicit (ros34pw2) integrator
+    /// on the same case, each at its default tolerance, and print both, their
+    /// ratio and how far the drop metrics differ.
+    #[arg(long)]
+    pub compare: bool,
 }
 
 #[derive(clap::Subcommand, Debug)]
@@ -45,6 +50,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
         overrides.push(Override::new("drop.duration_s", toml::Value::Float(d)));
     }
+    if a.compare {
+        return compare(&a.case, &overrides, a.json);
+    }
     let case = catcher::case::load(&a.case, &overrides)?;
 
     // The drop itself, then the cost of one right-hand side measured in isolation
@@ -57,7 +65,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         let sys = DropSystem::new(model, case.settings.modal_cutoff_hz);
         let y = if at_end { y_end.clone() } else { sys.initial_state() };
         let mut dy = vec![0.0; sys.dim()];
-        let n_rhs = if std::env::var_os("X_PROFILE").is_some() { 10 } else { 50_000 };
+        let n_rhs = 50_000;
         let t0 = Instant::now();
         for i in 0..n_rhs {
             sys.rhs(i as f64 * 1e-9, std::hint::black_box(&y), &mut dy);
@@ -133,5 +141,85 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             100.0 * life_ns * 1e-9 * s.steps as f64 / s.wall_time_s
         );
     }
+    Ok(())
+}
+
+/// `catcher bench --compare`: both integrators on one case in one process.
+fn compare(path: &std::path::Path, overrides: &[Override], json: bool) -> anyhow::Result<()> {
+    let run = |method: &str| -> anyhow::Result<catcher::sim::DropSummary> {
+        let mut o = overrides.to_vec();
+        o.push(Override::new("solver.method", toml::Value::String(method.into())));
+        let case = catcher::case::load(path, &o)?;
+        Ok(simulate_drop(&case.name, case.model.clone(), &case.settings, &mut |_| {}).summary)
+    };
+    let explicit = run("dopri5")?;
+    let implicit = run("ros34pw2")?;
+    let per_s = |s: &catcher::sim::DropSummary| s.wall_time_s / s.simulated_time_s;
+    let rel = |a: f64, b: f64| if a == 0.0 && b == 0.0 { 0.0 } else { (b - a) / a.abs().max(f64::MIN_POSITIVE) };
+    let metrics = |s: &catcher::sim::DropSummary| {
+        serde_json::json!({
+            "integrator": s.integrator,
+            "wall_s_per_simulated_s": per_s(s),
+            "steps_per_simulated_s": s.steps as f64 / s.simulated_time_s,
+            "rhs_evaluations_per_simulated_s": s.rhs_evaluations as f64 / s.simulated_time_s,
+            "rejected_steps": s.rejected_steps,
+            "onset_retries": s.onset_retries,
+            "peak_contact_force_n": s.peak_contact_force_n,
+            "whirl_mean_contact_force_n": s.whirl_mean_contact_force_n,
+            "min_whirl_frequency_hz": s.min_whirl_frequency_hz,
+            "backward_whirl": s.backward_whirl,
+            "backward_whirl_duration_s": s.backward_whirl_duration_s,
+        })
+    };
+    let differences = serde_json::json!({
+        "peak_contact_force": rel(explicit.peak_contact_force_n, implicit.peak_contact_force_n),
+        "whirl_mean_contact_force": rel(explicit.whirl_mean_contact_force_n, implicit.whirl_mean_contact_force_n),
+        "min_whirl_frequency": rel(explicit.min_whirl_frequency_hz, implicit.min_whirl_frequency_hz),
+        "backward_whirl_duration": rel(explicit.backward_whirl_duration_s, implicit.backward_whirl_duration_s),
+        "backward_whirl_same": explicit.backward_whirl == implicit.backward_whirl,
+    });
+    let ratio = per_s(&explicit) / per_s(&implicit);
+    if json {
+        let out = serde_json::json!({
+            "case": explicit.case,
+            "simulated_time_s": explicit.simulated_time_s,
+            "explicit": metrics(&explicit),
+            "implicit": metrics(&implicit),
+            "ratio_explicit_over_implicit": ratio,
+            "relative_differences": differences,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!("case {} over {:.3} s simulated", explicit.case, explicit.simulated_time_s);
+    println!("{:<34}{:>14}{:>14}", "", explicit.integrator, implicit.integrator);
+    let row = |label: &str, a: String, b: String| println!("{label:<34}{a:>14}{b:>14}");
+    row("wall s per simulated s", format!("{:.3}", per_s(&explicit)), format!("{:.3}", per_s(&implicit)));
+    let per = |v: u64, s: &catcher::sim::DropSummary| format!("{:.0}", v as f64 / s.simulated_time_s);
+    row("steps per simulated s", per(explicit.steps, &explicit), per(implicit.steps, &implicit));
+    row("RHS per simulated s", per(explicit.rhs_evaluations, &explicit), per(implicit.rhs_evaluations, &implicit));
+    row("rejected steps", explicit.rejected_steps.to_string(), implicit.rejected_steps.to_string());
+    row("onset retries", explicit.onset_retries.to_string(), implicit.onset_retries.to_string());
+    row("peak contact force N", format!("{:.1}", explicit.peak_contact_force_n), format!("{:.1}", implicit.peak_contact_force_n));
+    row(
+        "whirl-phase mean force N",
+        format!("{:.1}", explicit.whirl_mean_contact_force_n),
+        format!("{:.1}", implicit.whirl_mean_contact_force_n),
+    );
+    row("min whirl frequency Hz", format!("{:.2}", explicit.min_whirl_frequency_hz), format!("{:.2}", implicit.min_whirl_frequency_hz));
+    row(
+        "backward whirl, duration s",
+        format!("{} {:.4}", explicit.backward_whirl, explicit.backward_whirl_duration_s),
+        format!("{} {:.4}", implicit.backward_whirl, implicit.backward_whirl_duration_s),
+    );
+    println!("ratio explicit / implicit        {ratio:.2}");
+    let pct = |k: &str| 100.0 * differences[k].as_f64().unwrap_or(f64::NAN);
+    println!(
+        "differences                      peak {:+.2} %, whirl force {:+.2} %, min whirl {:+.2} %, whirl duration {:+.2} %",
+        pct("peak_contact_force"),
+        pct("whirl_mean_contact_force"),
+        pct("min_whirl_frequency"),
+        pct("backward_whirl_duration")
+    );
     Ok(())
 }

@@ -321,20 +321,22 @@ impl OdeSystem for DropSystem {
             let r = &self.bearing_readers[i];
             let o = self.bearing_offsets[i];
             for term in &terms {
-                let (u, v) = jac.push();
                 for j in 0..m {
-                    v[j] = r.y[j] * term.d_position[0] + r.z[j] * term.d_position[1];
-                    v[m + j] = r.y[j] * term.d_velocity[0] + r.z[j] * term.d_velocity[1];
-                    u[m + j] = r.y[j] * term.port_force[0] + r.z[j] * term.port_force[1];
+                    jac.add_u(m + j, r.y[j] * term.port_force[0] + r.z[j] * term.port_force[1]);
                 }
-                v[2 * m] = term.d_spin;
-                u[2 * m] = term.spin_torque / self.polar_inertia;
-                for &(k, d) in &term.d_states {
-                    v[o + k] += d;
-                }
+                jac.add_u(2 * m, term.spin_torque / self.polar_inertia);
                 for &(k, rate) in &term.rates {
-                    u[o + k] += rate;
+                    jac.add_u(o + k, rate);
                 }
+                for j in 0..m {
+                    jac.add_v(j, r.y[j] * term.d_position[0] + r.z[j] * term.d_position[1]);
+                    jac.add_v(m + j, r.y[j] * term.d_velocity[0] + r.z[j] * term.d_velocity[1]);
+                }
+                jac.add_v(2 * m, term.d_spin);
+                for &(k, d) in &term.d_states {
+                    jac.add_v(o + k, d);
+                }
+                jac.end_term();
             }
         }
     }

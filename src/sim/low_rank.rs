@@ -12,17 +12,23 @@
 
 use nalgebra::{DMatrix, DVector};
 
-/// Rank-one terms `u_k v_kᵀ`, columns of length `n` stored end to end.
+/// Rank-one terms `u_k v_kᵀ`, each column stored sparsely as (state index,
+/// value): a ball contact touches six states, a shaft contact the rotor's modal
+/// coordinates and a few race states, never the whole vector.
 #[derive(Debug, Clone, Default)]
 pub struct LowRankJacobian {
     n: usize,
-    u: Vec<f64>,
-    v: Vec<f64>,
+    entries_u: Vec<(usize, f64)>,
+    entries_v: Vec<(usize, f64)>,
+    /// Where each term's entries start in `entries_u` / `entries_v` (one past the last term at the end).
+    start_u: Vec<usize>,
+    start_v: Vec<usize>,
+    scratch: Vec<f64>,
 }
 
 impl LowRankJacobian {
     pub fn new(n: usize) -> Self {
-        Self { n, u: Vec::new(), v: Vec::new() }
+        Self { n, start_u: vec![0], start_v: vec![0], scratch: vec![0.0; n], ..Default::default() }
     }
 
     pub fn dim(&self) -> usize {
@@ -31,33 +37,63 @@ impl LowRankJacobian {
 
     /// Number of rank-one terms.
     pub fn rank(&self) -> usize {
-        if self.n == 0 { 0 } else { self.u.len() / self.n }
+        self.start_u.len() - 1
     }
 
     pub fn clear(&mut self) {
-        self.u.clear();
-        self.v.clear();
+        self.entries_u.clear();
+        self.entries_v.clear();
+        self.start_u.truncate(1);
+        self.start_v.truncate(1);
     }
 
-    /// Appends a zero term and returns its `(u, v)` columns to fill.
-    pub fn push(&mut self) -> (&mut [f64], &mut [f64]) {
-        let start = self.u.len();
-        self.u.resize(start + self.n, 0.0);
-        self.v.resize(start + self.n, 0.0);
-        (&mut self.u[start..], &mut self.v[start..])
+    /// Appends the term `u vᵀ` from its nonzero entries (repeated indices add up).
+    pub fn push_sparse(&mut self, u: impl IntoIterator<Item = (usize, f64)>, v: impl IntoIterator<Item = (usize, f64)>) {
+        let n = self.n;
+        self.entries_u.extend(u.into_iter().filter(|&(i, x)| x != 0.0 && i < n));
+        self.entries_v.extend(v.into_iter().filter(|&(i, x)| x != 0.0 && i < n));
+        self.start_u.push(self.entries_u.len());
+        self.start_v.push(self.entries_v.len());
     }
 
-    fn u_col(&self, k: usize) -> &[f64] {
-        &self.u[k * self.n..(k + 1) * self.n]
+    /// Adds entry `i` of the term being built (after the last [`LowRankJacobian::end_term`]).
+    #[inline]
+    pub fn add_u(&mut self, i: usize, x: f64) {
+        if x != 0.0 {
+            self.entries_u.push((i, x));
+        }
     }
-    fn v_col(&self, k: usize) -> &[f64] {
-        &self.v[k * self.n..(k + 1) * self.n]
+
+    /// Adds entry `i` of the gradient of the term being built.
+    #[inline]
+    pub fn add_v(&mut self, i: usize, x: f64) {
+        if x != 0.0 {
+            self.entries_v.push((i, x));
+        }
+    }
+
+    /// Closes the term built by [`LowRankJacobian::add_u`] and [`LowRankJacobian::add_v`].
+    pub fn end_term(&mut self) {
+        self.start_u.push(self.entries_u.len());
+        self.start_v.push(self.entries_v.len());
+    }
+
+    /// Appends the term `u vᵀ` from dense columns.
+    pub fn push_dense(&mut self, u: &[f64], v: &[f64]) {
+        self.push_sparse(u.iter().copied().enumerate(), v.iter().copied().enumerate());
+    }
+
+    fn u_col(&self, k: usize) -> &[(usize, f64)] {
+        &self.entries_u[self.start_u[k]..self.start_u[k + 1]]
+    }
+    fn v_col(&self, k: usize) -> &[(usize, f64)] {
+        &self.entries_v[self.start_v[k]..self.start_v[k + 1]]
     }
 
     /// `out[k] = v_k · x`: the state seen by each term.
     pub fn project(&self, x: &[f64], out: &mut [f64]) {
         for (k, o) in out.iter_mut().enumerate().take(self.rank()) {
-            *o = dot(self.v_col(k), x);
+            *o = self.v_col(k).iter().map(|&(i, v)| v * x[i]).sum();
         }
     }
 
@@ -65,7 +101,9 @@ impl LowRankJacobian {
     pub fn expand_add(&self, c: &[f64], out: &mut [f64]) {
         for (k, &ck) in c.iter().enumerate().take(self.rank()) {
             if ck != 0.0 {
-                axpy(ck, self.u_col(k), out);
+                for &(i, u) in self.u_col(k) {
+                    out[i] += ck * u;
+                }
             }
         }
     }
@@ -77,14 +115,30 @@ impl LowRankJacobian {
         self.expand_add(&c, out);
     }
 
-    /// The r×r coupling `VᵀU` of the terms with one another.
-    pub fn coupling(&self) -> DMatrix<f64> {
+    /// The r×r coupling `VᵀU` of the terms with one another (each u_b scattered
+    /// once into a dense scratch vector, read through every v_a's entries).
+    pub fn coupling(&mut self) -> DMatrix<f64> {
         let r = self.rank();
-        DMatrix::from_fn(r, r, |i, j| dot(self.v_col(i), self.u_col(j)))
+        let mut c = DMatrix::zeros(r, r);
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.resize(self.n, 0.0);
+        for b in 0..r {
+            for &(i, u) in self.u_col(b) {
+                scratch[i] += u;
+            }
+            for a in 0..r {
+                c[(a, b)] = self.v_col(a).iter().map(|&(i, v)| v * scratch[i]).sum();
+            }
+            for &(i, _) in self.u_col(b) {
+                scratch[i] = 0.0;
+            }
+        }
+        self.scratch = scratch;
+        c
     }
 
     /// Factorises `W = I − hγ T` for the step at hand.
-    pub fn shifted(&self, h_gamma: f64) -> ShiftedSolve<'_> {
+    pub fn shifted(&mut self, h_gamma: f64) -> ShiftedSolve<'_> {
         let coupling = self.coupling();
         ShiftedSolve { jac: self, h_gamma, small: SmallShift::new(&coupling, h_gamma) }
     }
@@ -152,17 +206,6 @@ impl ShiftedSolve<'_> {
     }
 }
 
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(p, q)| p * q).sum()
-}
-
-#[inline]
-fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += a * xi;
-    }
-}
 
 #[cfg(test)]
 mod tests {
@@ -172,19 +215,19 @@ mod tests {
     fn woodbury_solve_matches_the_dense_inverse() {
         let n = 7;
         let mut jac = LowRankJacobian::new(n);
-        for k in 0..3 {
-            let (u, v) = jac.push();
-            for i in 0..n {
-                u[i] = ((i * 7 + k * 3) % 5) as f64 - 2.0;
-                v[i] = ((i * 3 + k * 5) % 4) as f64 * 0.7 - 1.0;
-            }
-        }
         let h_gamma = 0.37;
         let mut dense = DMatrix::<f64>::identity(n, n);
-        for k in 0..jac.rank() {
-            let (u, v) = (DVector::from_column_slice(jac.u_col(k)), DVector::from_column_slice(jac.v_col(k)));
-            dense -= h_gamma * &u * v.transpose();
+        for k in 0..3 {
+            let u: Vec<f64> = (0..n).map(|i| ((i * 7 + k * 3) % 5) as f64 - 2.0).collect();
+            let v: Vec<f64> = (0..n).map(|i| ((i * 3 + k * 5) % 4) as f64 * 0.7 - 1.0).collect();
+            jac.push_dense(&u, &v);
+            dense -= h_gamma * DVector::from_column_slice(&u) * DVector::from_column_slice(&v).transpose();
         }
+        // A sparse term with a repeated index: (2, 1.0) + (2, 0.5) is 1.5.
+        jac.push_sparse([(2, 1.0), (5, -2.0), (2, 0.5)], [(1, 0.25), (6, 3.0)]);
+        let (mut u, mut v) = (DVector::zeros(n), DVector::zeros(n));
+        (u[2], u[5], v[1], v[6]) = (1.5, -2.0, 0.25, 3.0);
+        dense -= h_gamma * u * v.transpose();
         let b: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 0.5).collect();
         let mut x = b.clone();
         assert!(jac.shifted(h_gamma).solve_in_place(&mut x));

@@ -273,14 +273,6 @@ impl RosenbrockW {
             }
             h = control.accepted(h_try, err);
             jacobian_fresh = false;
-            if std::env::var_os("X_TRACE").is_some() {
-                let mut worst = (0, 0.0);
-                for idx in 0..n {
-                    let sc = self.tolerance * (scales[idx] + y[idx].abs());
-                    if (err_vec[idx] / sc).abs() > worst.1 { worst = (idx, (err_vec[idx] / sc).abs()); }
-                }
-                eprintln!("T {t:.6} {h_try:.3e} {err:.3} {} {}", jac.rank(), worst.0);
-            }
         }
         Ok(stats)
     }
@@ -318,9 +310,7 @@ mod tests {
         }
         fn stiff_jacobian(&self, _t: f64, _y: &[f64], jac: &mut LowRankJacobian) {
             if self.t_factor != 0.0 {
-                let (u, v) = jac.push();
-                u[1] = 1.0;
-                v[1] = -self.c * self.t_factor;
+                jac.push_sparse([(1, 1.0)], [(1, -self.c * self.t_factor)]);
             }
         }
     }

@@ -75,6 +75,21 @@ pub struct FatigueSettings {
     pub surface_friction: f64,
 }
 
+/// Kinematics and loads of one ball's two contacts at one instant.
+#[derive(Debug, Clone, Copy)]
+struct BallContact {
+    /// Unit radial vector e_j and tangent t_j at the ball.
+    e: [f64; 2],
+    t: [f64; 2],
+    /// Cage speed, rad/s.
+    omega_c: f64,
+    /// Inner and outer penetrations, m.
+    penetration: (f64, f64),
+    /// Inner and outer penetration rates, m/s.
+    rates: (f64, f64),
+    load: BallLoad,
+}
+
 /// Forces of one ball on the races at one instant.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct BallLoad {
@@ -116,12 +131,20 @@ impl BallBearing {
     /// eqs. (34)–(36) and the penetration rates (m/s) of the damping term.
     #[inline]
     pub fn race_loads(&self, u_r: f64, r: f64, w_r: f64, growth: (f64, f64, f64), rates: (f64, f64)) -> (f64, f64) {
-        let (eps_i, eps_e, eps_b) = growth;
-        let (qd, beta) = (0.25 * self.diametral_clearance, self.ball_contact_damping);
+        let (d_i, d_e) = self.penetrations(u_r, r, w_r, growth);
+        let beta = self.ball_contact_damping;
         (
-            Self::hertz(self.inner_contact.stiffness, beta, u_r - r - qd + eps_i + eps_b, rates.0),
-            Self::hertz(self.outer_contact.stiffness, beta, r - w_r - qd + eps_b - eps_e, rates.1),
+            Self::hertz(self.inner_contact.stiffness, beta, d_i, rates.0),
+            Self::hertz(self.outer_contact.stiffness, beta, d_e, rates.1),
         )
+    }
+
+    /// Penetrations (δ_i, δ_e) of the ball into the inner and outer race, m (eqs. 11–12).
+    #[inline]
+    fn penetrations(&self, u_r: f64, r: f64, w_r: f64, growth: (f64, f64, f64)) -> (f64, f64) {
+        let (eps_i, eps_e, eps_b) = growth;
+        let qd = 0.25 * self.diametral_clearance;
+        (u_r - r - qd + eps_i + eps_b, r - w_r - qd + eps_b - eps_e)
     }
 
     fn hertz(stiffness: f64, damping: f64, delta: f64, rate: f64) -> f64 {
@@ -129,6 +152,17 @@ impl BallBearing {
             return 0.0;
         }
         (stiffness * delta * delta.sqrt() * (1.0 + 1.5 * damping * rate)).max(0.0)
+    }
+
+    /// Partials (∂Q/∂δ, ∂Q/∂δ̇) of the damped Hertz point contact `Q = k δ^1.5 (1 + 1.5 β δ̇)`;
+    /// zero where Q is zero.
+    fn hertz_partials(stiffness: f64, damping: f64, delta: f64, rate: f64) -> (f64, f64) {
+        let factor = 1.0 + 1.5 * damping * rate;
+        if delta <= 0.0 || factor <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let elastic = stiffness * delta * delta.sqrt();
+        (1.5 * elastic / delta * factor, 1.5 * damping * elastic)
     }
 
     fn n_thermal(&self) -> usize {
@@ -149,10 +183,10 @@ impl BallBearing {
 
     /// Ball loads and their rates of change, eqs. (9)–(14), for states `x`,
     /// with the thermal growths of eqs. (34)–(36) in the penetrations.
-    /// Calls `each(j, unit vector e_j, load)` for every ball.
+    /// Calls `each(j, contact)` for every ball.
     #[inline]
-    fn balls(&self, x: &[f64], mut each: impl FnMut(usize, [f64; 2], BallLoad, f64)) {
-        let (eps_i, eps_e, eps_b) = match &self.thermal {
+    fn balls(&self, x: &[f64], mut each: impl FnMut(usize, &BallContact)) {
+        let growth = match &self.thermal {
             Some(t) => t.expansions(&x[self.thermal_offset()..self.thermal_offset() + 5]),
             None => (0.0, 0.0, 0.0),
         };
@@ -170,15 +204,17 @@ impl BallBearing {
             let u_rate = vi[0] * e[0] + vi[1] * e[1] + omega_c * (ui[0] * t[0] + ui[1] * t[1]);
             let w_r = wo[0] * e[0] + wo[1] * e[1];
             let w_rate = x[8] * e[0] + x[9] * e[1] + omega_c * (wo[0] * t[0] + wo[1] * t[1]);
-            let (inner, outer) = self.race_loads(u_r, r, w_r, (eps_i, eps_e, eps_b), (u_rate - r_dot, r_dot - w_rate));
-            each(j, e, BallLoad { angle, inner, outer }, omega_c);
+            let rates = (u_rate - r_dot, r_dot - w_rate);
+            let penetration = self.penetrations(u_r, r, w_r, growth);
+            let (inner, outer) = self.race_loads(u_r, r, w_r, growth, rates);
+            each(j, &BallContact { e, t, omega_c, penetration, rates, load: BallLoad { angle, inner, outer } });
         }
     }
 
     /// Load of every ball at states `x` (for results and life bookkeeping).
     pub fn ball_loads(&self, x: &[f64]) -> Vec<BallLoad> {
         let mut out = Vec::with_capacity(self.n_balls);
-        self.balls(x, |_, _, l, _| out.push(l));
+        self.balls(x, |_, b| out.push(b.load));
         out
     }
 }
@@ -223,7 +259,8 @@ impl Component for BallBearing {
         // Balls, eq. (17): m_b r̈ = Q_i − Q_e + m_b (d_m/2 + r) ω_c² (centrifugal).
         let (mut f_inner, mut f_outer) = ([0.0, 0.0], [0.0, 0.0]);
         let half_pitch = 0.5 * self.pitch_diameter;
-        self.balls(x, |j, e, l, omega_c| {
+        self.balls(x, |j, b| {
+            let (e, l, omega_c) = (b.e, b.load, b.omega_c);
             let r = x[RACE_STATES + 2 * j];
             dx[RACE_STATES + 2 * j] = x[RACE_STATES + 2 * j + 1];
             dx[RACE_STATES + 2 * j + 1] = (l.inner - l.outer) / self.ball_mass + (half_pitch + r) * omega_c * omega_c;
@@ -285,7 +322,49 @@ impl Component for BallBearing {
         e
     }
 
+    /// The shaft contact's two terms, and one term per loaded ball contact: the
+    /// ball's radial mode between two Hertz contacts (k ∝ Q^(1/3) with a ball of
+    /// a few grams) is the stiffest part of the bearing after the friction slope.
+    /// Inner contact: `∇Q_i = k(e·∇u + ω_c t·∇u − ∇r) + c(e·∇u̇ − ∇ṙ)`, pushing the
+    /// inner race along −e and the ball outwards; outer contact likewise with the
+    /// outer race (eqs. 13–17).
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
+        let beta = self.ball_contact_damping;
+        let (m_i, m_o, m_b) = (self.inner_race_mass, self.outer_race_mass, self.ball_mass);
+        self.balls(x, |j, b| {
+            let (r, rd) = (RACE_STATES + 2 * j, RACE_STATES + 2 * j + 1);
+            let (e, t, wc) = (b.e, b.t, b.omega_c);
+            if b.load.inner > 0.0 {
+                let (k, c) = Self::hertz_partials(self.inner_contact.stiffness, beta, b.penetration.0, b.rates.0);
+                out.push(StiffTerm {
+                    d_states: [
+                        (0, k * e[0] + c * wc * t[0]),
+                        (1, k * e[1] + c * wc * t[1]),
+                        (2, c * e[0]),
+                        (3, c * e[1]),
+                        (r, -k),
+                        (rd, -c),
+                    ],
+                    rates: [(2, -e[0] / m_i), (3, -e[1] / m_i), (rd, 1.0 / m_b), (0, 0.0), (0, 0.0), (0, 0.0)],
+                    ..StiffTerm::default()
+                });
+            }
+            if b.load.outer > 0.0 {
+                let (k, c) = Self::hertz_partials(self.outer_contact.stiffness, beta, b.penetration.1, b.rates.1);
+                out.push(StiffTerm {
+                    d_states: [
+                        (r, k),
+                        (rd, c),
+                        (6, -k * e[0] - c * wc * t[0]),
+                        (7, -k * e[1] - c * wc * t[1]),
+                        (8, -c * e[0]),
+                        (9, -c * e[1]),
+                    ],
+                    rates: [(rd, -1.0 / m_b), (8, e[0] / m_o), (9, e[1] / m_o), (0, 0.0), (0, 0.0), (0, 0.0)],
+                    ..StiffTerm::default()
+                });
+            }
+        });
     }
 }
