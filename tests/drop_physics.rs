@@ -75,14 +75,18 @@ fn without_friction_or_damping_a_drop_conserves_energy() {
     let y0 = sys.initial_state();
     assert_eq!(sys.energy(&y0), sys.energy(&y0));
     let spin = sys.energy(&y0); // rotor at rest laterally, centred: only spin energy
-    let Integrator::Dopri5(d) = c.settings.integrator else { panic!() };
-    let mut log = EnergyLog { sys: &sys, spin, max_drift: 0.0 };
-    let stats = d.integrate(&sys, 0.0, &y0, 0.05, &mut log).unwrap();
     // Scale: the energy released by falling through the clearance, m g c.
     let scale = sys.model.rotor.total_mass() * sys.model.gravity * sys.model.bearings[0].clearance();
-    assert!(stats.steps > 100);
-    eprintln!("energy drift {:.3e} J = {:.3e} of m g c", log.max_drift, log.max_drift / scale);
-    assert!(log.max_drift / scale < 1e-3, "energy drift {:.3e} J of m g c = {scale:.3} J", log.max_drift);
+    // Both adaptive integrators, the linearly implicit one at its own tolerance.
+    let ros = catcher::sim::Integrator::RosenbrockW(catcher::sim::RosenbrockW { tolerance: 1e-7, ..Default::default() });
+    for integrator in [c.settings.integrator, ros] {
+        let mut log = EnergyLog { sys: &sys, spin, max_drift: 0.0 };
+        let stats = integrator.integrate(&sys, 0.0, &y0, 0.05, &mut log).unwrap();
+        assert!(stats.steps > 100);
+        let name = integrator.name();
+        eprintln!("{name}: energy drift {:.3e} J = {:.3e} of m g c", log.max_drift, log.max_drift / scale);
+        assert!(log.max_drift / scale < 1e-3, "{name}: energy drift {:.3e} J of m g c = {scale:.3} J", log.max_drift);
+    }
 }
 
 fn summary(c: &BuiltCase) -> catcher::sim::DropSummary {
@@ -138,8 +142,15 @@ fn rk4_converges_in_its_step_and_agrees_with_dopri5() {
     let h2 = summary(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=2e-6"]].concat()));
     let h1 = summary(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=1e-6"]].concat()));
     assert_same_drop("RK4 h = 2 µs vs 1 µs", &h2, &h1, 0.01);
-    let d = summary(&case("ring-fixed-mu035", &[SPAN]));
+    let d = summary(&case("ring-fixed-mu035", &[SPAN, "solver.method=\"dopri5\""]));
     assert_same_drop("DOPRI5 vs RK4 1 µs", &d, &h1, 0.01);
+    // The case's default, the linearly implicit ROS34PW2 at its default tolerance.
+    let ros = summary(&case("ring-fixed-mu035", &[SPAN]));
+    assert_eq!(ros.integrator, "ros34pw2");
+    assert_same_drop("ROS34PW2 vs RK4 1 µs", &ros, &h1, 0.01);
+    // Work, counted (not timed): the friction slope no longer holds the step.
+    eprintln!("RHS evaluations: ROS34PW2 {}, DOPRI5 {}", ros.rhs_evaluations, d.rhs_evaluations);
+    assert!(ros.rhs_evaluations * 3 < d.rhs_evaluations, "ROS34PW2 {} RHS against DOPRI5 {}", ros.rhs_evaluations, d.rhs_evaluations);
 }
 
 #[test]
@@ -187,9 +198,8 @@ fn a_free_rotor_keeps_its_lateral_momentum_with_the_shipped_damping_on() {
             catcher::sim::Control::Continue
         }
     }
-    let Integrator::Dopri5(d) = c.settings.integrator else { panic!() };
     let mut last = Last(y0.clone());
-    d.integrate(&sys, 0.0, &y0, 0.05, &mut last).unwrap();
+    c.settings.integrator.integrate(&sys, 0.0, &y0, 0.05, &mut last).unwrap();
     let p1 = momentum(&last.0);
     assert!((p0 - sys.model.rotor.total_mass() * 1e-3).abs() < 1e-9);
     assert!(sys.bearing_report(&last.0, 0).normal_force == 0.0, "no contact");

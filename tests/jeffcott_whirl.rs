@@ -17,7 +17,7 @@ use catcher::model::contact::{LineContact, ShaftRaceContact, StribeckFriction};
 use catcher::model::material::Material;
 use catcher::model::rotor::{Disk, Dof, RayleighDamping, Rotor, TimoshenkoElement, dof_index};
 use catcher::model::support::{LinearMount, Support};
-use catcher::sim::{Dopri5, DropModel, DropSystem, Integrator, SolverSettings, run_drop};
+use catcher::sim::{Dopri5, DropModel, DropSystem, Integrator, RosenbrockW, SolverSettings, run_drop};
 
 const MASS: f64 = 10.0;
 const K_EACH: f64 = 5e5;
@@ -117,13 +117,18 @@ fn rolling_backward_whirl_settles_at_minus_spin_times_r_over_c() {
     y[..m].copy_from_slice(eta.as_slice());
     y[m..2 * m].copy_from_slice(eta_dot.as_slice());
 
-    let settings = SolverSettings {
-        integrator: Integrator::Dopri5(Dopri5 { tolerance: 1e-7, max_step: 2e-5, ..Dopri5::default() }),
-        modal_cutoff_hz: Some(1000.0),
-        duration: 0.3,
-        sample_rate_hz: 2e4,
-    };
-    let result = run_drop("jeffcott", &system, &y, &settings, &mut |_| {});
+    // The explicit integrator, and the linearly implicit one with ε_f = 1e3 s/m in T.
+    let explicit = Integrator::Dopri5(Dopri5 { tolerance: 1e-7, max_step: 2e-5, ..Dopri5::default() });
+    let implicit = Integrator::RosenbrockW(RosenbrockW { tolerance: 3e-6, max_step: 2e-5, ..RosenbrockW::default() });
+    for integrator in [explicit, implicit] {
+        eprintln!("{}:", integrator.name());
+        check_whirl(&system, &y, integrator, spin, expected, expected_force);
+    }
+}
+
+fn check_whirl(system: &DropSystem, y: &[f64], integrator: Integrator, spin: f64, expected: f64, expected_force: f64) {
+    let settings = SolverSettings { integrator, modal_cutoff_hz: Some(1000.0), duration: 0.3, sample_rate_hz: 2e4 };
+    let result = run_drop("jeffcott", system, y, &settings, &mut |_| {});
     let b = &result.summary.bearings[0];
     eprintln!("summary: {:?}", b);
     assert!(b.backward_whirl, "the rotor must whirl backwards");

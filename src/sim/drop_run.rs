@@ -25,6 +25,22 @@ pub enum Integrator {
 }
 
 impl Integrator {
+    /// Integrates `sys` from `t0` to `t_end` with this method.
+    pub fn integrate<S: super::ode::OdeSystem, O: StepObserver>(
+        &self,
+        sys: &S,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+        observer: &mut O,
+    ) -> Result<IntegrationStats, IntegrationError> {
+        match self {
+            Integrator::Dopri5(d) => d.integrate(sys, t0, y0, t_end, observer),
+            Integrator::Rk4(r) => r.integrate(sys, t0, y0, t_end, observer),
+            Integrator::RosenbrockW(r) => r.integrate(sys, t0, y0, t_end, observer),
+        }
+    }
+
     /// Name as in `solver.method` and in results.
     pub fn name(&self) -> &'static str {
         match self {
@@ -98,11 +114,7 @@ pub fn run_drop(
     recorder.last_y.copy_from_slice(y0);
     recorder.record_sample(0.0, y0);
     let started = Instant::now();
-    let outcome = match settings.integrator {
-        Integrator::Dopri5(d) => d.integrate(system, 0.0, y0, settings.duration, &mut recorder),
-        Integrator::Rk4(r) => r.integrate(system, 0.0, y0, settings.duration, &mut recorder),
-        Integrator::RosenbrockW(r) => r.integrate(system, 0.0, y0, settings.duration, &mut recorder),
-    };
+    let outcome = settings.integrator.integrate(system, 0.0, y0, settings.duration, &mut recorder);
     let wall = started.elapsed().as_secs_f64();
     recorder.finish(case_name, settings.integrator.name(), outcome, wall)
 }
