@@ -314,24 +314,34 @@ impl OdeSystem for DropSystem {
     /// through `Φᵀ` (modal forces), `1/J_p` (spin) and the component's rates.
     fn stiff_jacobian(&self, _t: f64, y: &[f64], jac: &mut LowRankJacobian) {
         let m = self.n_modes;
+        // Shared columns, four per bearing: the node's rows of Φ placed on η
+        // (position gradients) and on η̇ (velocity gradients, and modal forces).
+        if jac.n_shared() == 0 {
+            for r in &self.bearing_readers {
+                for (row, offset) in [(&r.y, 0), (&r.z, 0), (&r.y, m), (&r.z, m)] {
+                    let mut column = vec![0.0; self.dim];
+                    column[offset..offset + m].copy_from_slice(row);
+                    jac.add_shared(column);
+                }
+            }
+        }
         let mut terms: Vec<StiffTerm> = Vec::new();
         for (i, b) in self.model.bearings.iter().enumerate() {
             terms.clear();
             b.stiff_terms(&self.bearing_port(y, i), self.bearing_states(y, i), &mut terms);
-            let r = &self.bearing_readers[i];
             let o = self.bearing_offsets[i];
+            let (pos_y, pos_z, vel_y, vel_z) = (4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3);
             for term in &terms {
-                for j in 0..m {
-                    jac.add_u(m + j, r.y[j] * term.port_force[0] + r.z[j] * term.port_force[1]);
-                }
+                jac.add_u_shared(vel_y, term.port_force[0]);
+                jac.add_u_shared(vel_z, term.port_force[1]);
                 jac.add_u(2 * m, term.spin_torque / self.polar_inertia);
                 for &(k, rate) in &term.rates {
                     jac.add_u(o + k, rate);
                 }
-                for j in 0..m {
-                    jac.add_v(j, r.y[j] * term.d_position[0] + r.z[j] * term.d_position[1]);
-                    jac.add_v(m + j, r.y[j] * term.d_velocity[0] + r.z[j] * term.d_velocity[1]);
-                }
+                jac.add_v_shared(pos_y, term.d_position[0]);
+                jac.add_v_shared(pos_z, term.d_position[1]);
+                jac.add_v_shared(vel_y, term.d_velocity[0]);
+                jac.add_v_shared(vel_z, term.d_velocity[1]);
                 jac.add_v(2 * m, term.d_spin);
                 for &(k, d) in &term.d_states {
                     jac.add_v(o + k, d);

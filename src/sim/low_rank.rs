@@ -12,23 +12,85 @@
 
 use nalgebra::{DMatrix, DVector};
 
-/// Rank-one terms `u_k v_kᵀ`, each column stored sparsely as (state index,
-/// value): a ball contact touches six states, a shaft contact the rotor's modal
-/// coordinates and a few race states, never the whole vector.
+/// Rank-one terms `u_k v_kᵀ`. Each column is a sparse part (state index,
+/// value) plus a combination of *shared* dense columns: a ball contact touches
+/// six states; a shaft contact reaches the rotor's modal coordinates only
+/// through the two rows of Φ at its node, which every term at that node shares.
+/// The shared columns are registered once, with their Gram matrix, so the
+/// per-step work grows with the number of terms, not with their length.
 #[derive(Debug, Clone, Default)]
 pub struct LowRankJacobian {
     n: usize,
     entries_u: Vec<(usize, f64)>,
     entries_v: Vec<(usize, f64)>,
-    /// Where each term's entries start in `entries_u` / `entries_v` (one past the last term at the end).
+    /// Coefficients of the shared columns in each term: (shared index, value).
+    shared_u: Vec<(usize, f64)>,
+    shared_v: Vec<(usize, f64)>,
+    /// Where each term's entries start in the four lists above (one past the last term at the end).
     start_u: Vec<usize>,
     start_v: Vec<usize>,
+    start_su: Vec<usize>,
+    start_sv: Vec<usize>,
+    /// Shared dense columns, each kept as its nonzero span (first index, values),
+    /// and their Gram matrix `s_gᵀ s_h`.
+    shared: Vec<(usize, Vec<f64>)>,
+    gram: DMatrix<f64>,
     scratch: Vec<f64>,
+    shared_dots: Vec<f64>,
+    shared_coefs: Vec<f64>,
 }
 
 impl LowRankJacobian {
     pub fn new(n: usize) -> Self {
-        Self { n, start_u: vec![0], start_v: vec![0], scratch: vec![0.0; n], ..Default::default() }
+        Self {
+            n,
+            start_u: vec![0],
+            start_v: vec![0],
+            start_su: vec![0],
+            start_sv: vec![0],
+            scratch: vec![0.0; n],
+            ..Default::default()
+        }
+    }
+
+    /// Number of shared columns registered.
+    pub fn n_shared(&self) -> usize {
+        self.shared.len()
+    }
+
+    /// Registers a shared dense column (kept across [`LowRankJacobian::clear`]); returns its index.
+    pub fn add_shared(&mut self, column: Vec<f64>) -> usize {
+        assert_eq!(column.len(), self.n, "a shared column has the state's length");
+        let first = column.iter().position(|&v| v != 0.0).unwrap_or(0);
+        let last = column.iter().rposition(|&v| v != 0.0).map_or(first, |l| l + 1);
+        self.shared.push((first, column[first..last].to_vec()));
+        let g = self.shared.len();
+        let dense = |k: usize| {
+            let mut d = vec![0.0; self.n];
+            let (start, values) = &self.shared[k];
+            d[*start..start + values.len()].copy_from_slice(values);
+            d
+        };
+        self.gram = DMatrix::from_fn(g, g, |i, j| dense(i).iter().zip(&dense(j)).map(|(a, b)| a * b).sum());
+        self.shared_dots.resize(g, 0.0);
+        self.shared_coefs.resize(g, 0.0);
+        g - 1
+    }
+
+    /// Adds `x` times shared column `g` to the effect column of the term being built.
+    #[inline]
+    pub fn add_u_shared(&mut self, g: usize, x: f64) {
+        if x != 0.0 {
+            self.shared_u.push((g, x));
+        }
+    }
+
+    /// Adds `x` times shared column `g` to the gradient of the term being built.
+    #[inline]
+    pub fn add_v_shared(&mut self, g: usize, x: f64) {
+        if x != 0.0 {
+            self.shared_v.push((g, x));
+        }
     }
 
     pub fn dim(&self) -> usize {
@@ -43,8 +105,12 @@ impl LowRankJacobian {
     pub fn clear(&mut self) {
         self.entries_u.clear();
         self.entries_v.clear();
+        self.shared_u.clear();
+        self.shared_v.clear();
         self.start_u.truncate(1);
         self.start_v.truncate(1);
+        self.start_su.truncate(1);
+        self.start_sv.truncate(1);
     }
 
     /// Appends the term `u vᵀ` from its nonzero entries (repeated indices add up).
@@ -52,8 +118,7 @@ impl LowRankJacobian {
         let n = self.n;
         self.entries_u.extend(u.into_iter().filter(|&(i, x)| x != 0.0 && i < n));
         self.entries_v.extend(v.into_iter().filter(|&(i, x)| x != 0.0 && i < n));
-        self.start_u.push(self.entries_u.len());
-        self.start_v.push(self.entries_v.len());
+        self.end_term();
     }
 
     /// Adds entry `i` of the term being built (after the last [`LowRankJacobian::end_term`]).
@@ -76,6 +141,8 @@ impl LowRankJacobian {
     pub fn end_term(&mut self) {
         self.start_u.push(self.entries_u.len());
         self.start_v.push(self.entries_v.len());
+        self.start_su.push(self.shared_u.len());
+        self.start_sv.push(self.shared_v.len());
     }
 
     /// Appends the term `u vᵀ` from dense columns.
@@ -89,45 +156,107 @@ impl LowRankJacobian {
     fn v_col(&self, k: usize) -> &[(usize, f64)] {
         &self.entries_v[self.start_v[k]..self.start_v[k + 1]]
     }
+    /// The span of states any shared column touches.
+    fn shared_span(&self) -> (usize, usize) {
+        let lo = self.shared.iter().map(|(s, _)| *s).min().unwrap_or(0);
+        let hi = self.shared.iter().map(|(s, v)| s + v.len()).max().unwrap_or(0);
+        (lo, hi)
+    }
+
+    fn u_shared(&self, k: usize) -> &[(usize, f64)] {
+        &self.shared_u[self.start_su[k]..self.start_su[k + 1]]
+    }
+    fn v_shared(&self, k: usize) -> &[(usize, f64)] {
+        &self.shared_v[self.start_sv[k]..self.start_sv[k + 1]]
+    }
 
     /// `out[k] = v_k · x`: the state seen by each term.
-    pub fn project(&self, x: &[f64], out: &mut [f64]) {
-        for (k, o) in out.iter_mut().enumerate().take(self.rank()) {
-            *o = self.v_col(k).iter().map(|&(i, v)| v * x[i]).sum();
+    pub fn project(&mut self, x: &[f64], out: &mut [f64]) {
+        let mut dots = std::mem::take(&mut self.shared_dots);
+        for (d, (start, s)) in dots.iter_mut().zip(&self.shared) {
+            *d = s.iter().zip(&x[*start..]).map(|(a, b)| a * b).sum();
         }
+        for (k, o) in out.iter_mut().enumerate().take(self.rank()) {
+            *o = self.v_col(k).iter().map(|&(i, v)| v * x[i]).sum::<f64>()
+                + self.v_shared(k).iter().map(|&(g, a)| a * dots[g]).sum::<f64>();
+        }
+        self.shared_dots = dots;
     }
 
     /// `out += Σ_k c_k u_k`.
-    pub fn expand_add(&self, c: &[f64], out: &mut [f64]) {
+    pub fn expand_add(&mut self, c: &[f64], out: &mut [f64]) {
+        let mut coefs = std::mem::take(&mut self.shared_coefs);
+        coefs.fill(0.0);
         for (k, &ck) in c.iter().enumerate().take(self.rank()) {
             if ck != 0.0 {
                 for &(i, u) in self.u_col(k) {
                     out[i] += ck * u;
                 }
+                for &(g, b) in self.u_shared(k) {
+                    coefs[g] += ck * b;
+                }
             }
         }
+        for ((start, s), &a) in self.shared.iter().zip(&coefs) {
+            if a != 0.0 {
+                for (o, v) in out[*start..].iter_mut().zip(s) {
+                    *o += a * v;
+                }
+            }
+        }
+        self.shared_coefs = coefs;
     }
 
     /// `out += T x`.
-    pub fn apply_add(&self, x: &[f64], out: &mut [f64]) {
+    pub fn apply_add(&mut self, x: &[f64], out: &mut [f64]) {
         let mut c = vec![0.0; self.rank()];
         self.project(x, &mut c);
         self.expand_add(&c, out);
     }
 
-    /// The r×r coupling `VᵀU` of the terms with one another (each u_b scattered
-    /// once into a dense scratch vector, read through every v_a's entries).
+    /// The r×r coupling `VᵀU` of the terms with one another: sparse parts met
+    /// through a scattered copy of each u_b, shared parts through the Gram
+    /// matrix, and the cross terms through each term's dots with the shared columns.
     pub fn coupling(&mut self) -> DMatrix<f64> {
-        let r = self.rank();
-        let mut c = DMatrix::zeros(r, r);
+        let (r, g) = (self.rank(), self.shared.len());
+        let mut c = DMatrix::<f64>::zeros(r, r);
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.resize(self.n, 0.0);
+        // vs[k·g + h] = (sparse v_k)·s_h, us[k·g + h] = (sparse u_k)·s_h.
+        let (mut vs, mut us) = (vec![0.0; r * g], vec![0.0; r * g]);
+        let (lo, hi) = self.shared_span();
+        let at = |h: usize, i: usize| {
+            let (start, values) = &self.shared[h];
+            if i >= *start && i < start + values.len() { values[i - start] } else { 0.0 }
+        };
+        for k in 0..r {
+            for &(i, v) in self.v_col(k).iter().filter(|(i, _)| (lo..hi).contains(i)) {
+                for h in 0..g {
+                    vs[k * g + h] += v * at(h, i);
+                }
+            }
+            for &(i, u) in self.u_col(k).iter().filter(|(i, _)| (lo..hi).contains(i)) {
+                for h in 0..g {
+                    us[k * g + h] += u * at(h, i);
+                }
+            }
+        }
         for b in 0..r {
             for &(i, u) in self.u_col(b) {
                 scratch[i] += u;
             }
             for a in 0..r {
-                c[(a, b)] = self.v_col(a).iter().map(|&(i, v)| v * scratch[i]).sum();
+                let mut sum: f64 = self.v_col(a).iter().map(|&(i, v)| v * scratch[i]).sum();
+                for &(gv, alpha) in self.v_shared(a) {
+                    sum += alpha * us[b * g + gv];
+                    for &(hu, beta) in self.u_shared(b) {
+                        sum += alpha * beta * self.gram[(gv, hu)];
+                    }
+                }
+                for &(hu, beta) in self.u_shared(b) {
+                    sum += beta * vs[a * g + hu];
+                }
+                c[(a, b)] = sum;
             }
             for &(i, _) in self.u_col(b) {
                 scratch[i] = 0.0;
@@ -183,7 +312,7 @@ impl SmallShift {
 
 /// `W⁻¹ = (I − hγ T)⁻¹ = I + hγ U S⁻¹ Vᵀ` applied to full state vectors.
 pub struct ShiftedSolve<'a> {
-    jac: &'a LowRankJacobian,
+    jac: &'a mut LowRankJacobian,
     h_gamma: f64,
     small: SmallShift,
 }
@@ -228,6 +357,23 @@ mod tests {
         let (mut u, mut v) = (DVector::zeros(n), DVector::zeros(n));
         (u[2], u[5], v[1], v[6]) = (1.5, -2.0, 0.25, 3.0);
         dense -= h_gamma * u * v.transpose();
+        // Terms made partly of shared columns.
+        let s0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.9).cos()).collect();
+        let s1: Vec<f64> = (0..n).map(|i| if i < 3 { 0.0 } else { (i as f64).sqrt() }).collect();
+        let (g0, g1) = (jac.add_shared(s0.clone()), jac.add_shared(s1.clone()));
+        for (a, b) in [(0.7, -1.3), (2.0, 0.4)] {
+            jac.add_u_shared(g0, a);
+            jac.add_u(4, 0.5);
+            jac.add_v_shared(g1, b);
+            jac.add_v_shared(g0, 0.3);
+            jac.add_v(0, -1.0);
+            jac.end_term();
+            let mut u = DVector::from_column_slice(&s0) * a;
+            u[4] += 0.5;
+            let mut v = DVector::from_column_slice(&s1) * b + DVector::from_column_slice(&s0) * 0.3;
+            v[0] -= 1.0;
+            dense -= h_gamma * u * v.transpose();
+        }
         let b: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 0.5).collect();
         let mut x = b.clone();
         assert!(jac.shifted(h_gamma).solve_in_place(&mut x));
