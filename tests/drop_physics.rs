@@ -142,10 +142,11 @@ fn rk4_converges_in_its_step_and_agrees_with_dopri5() {
     let h2 = summary(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=2e-6"]].concat()));
     let h1 = summary(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=1e-6"]].concat()));
     assert_same_drop("RK4 h = 2 µs vs 1 µs", &h2, &h1, 0.01);
-    let d = summary(&case("ring-fixed-mu035", &[SPAN, "solver.method=\"dopri5\""]));
+    let d = summary(&case("ring-fixed-mu035", &[SPAN]));
+    assert_eq!(d.integrator, "dopri5");
     assert_same_drop("DOPRI5 vs RK4 1 µs", &d, &h1, 0.01);
-    // The case's default, the linearly implicit ROS34PW2 at its default tolerance.
-    let ros = summary(&case("ring-fixed-mu035", &[SPAN]));
+    // The linearly implicit ROS34PW2 at its default tolerance.
+    let ros = summary(&case("ring-fixed-mu035", &[SPAN, "solver.method=\"ros34pw2\""]));
     assert_eq!(ros.integrator, "ros34pw2");
     assert_same_drop("ROS34PW2 vs RK4 1 µs", &ros, &h1, 0.01);
     // Work, counted (not timed): the friction slope no longer holds the step.

@@ -11,9 +11,11 @@ use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor
 use crate::model::support::{LinearMount, Support};
 use crate::sim::{Dopri5, DropModel, Integrator, ROS2, ROS34PW2, Rk4, RosenbrockW, SolverSettings};
 
-/// Default tolerances: each holds peak force, whirl-phase mean force and minimum
-/// whirl frequency within 1 % of a reference at 1e-8 on the shipped cases
-/// (docs/validation.md, "Integrators").
+/// Default tolerances against a DOPRI5 reference at 1e-8 (docs/validation.md,
+/// "Integrators"): DOPRI5 at 1e-7 holds peak force, whirl-phase mean force and
+/// minimum whirl frequency within 1 % on every shipped case (at 1e-6 the ball
+/// cases were 5–14 % off); ROS34PW2 at 3e-6 does on the whirl cases, not on the
+/// bouncing ring-fixed-mu010 (peak force +3.8 %, converged at 1e-7).
 pub const DOPRI5_TOLERANCE: f64 = 1e-7;
 pub const ROS34PW2_TOLERANCE: f64 = 3e-6;
 pub const ROS2_TOLERANCE: f64 = 1e-4;
@@ -159,12 +161,6 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
     let drop_speed = non_negative("drop.speed_rpm", spec.drop.speed_rpm)? * RPM;
     let duration = positive("drop.duration_s", spec.drop.duration_s)?;
     let s = &spec.solver;
-    let has_ball = bearings.iter().any(|b| matches!(b, AuxBearing::Ball(_)));
-    let method = match s.method {
-        Method::Auto if has_ball => Method::Dopri5,
-        Method::Auto => Method::Ros34pw2,
-        m => m,
-    };
     let tolerance = |default: f64| in_range("solver.tolerance", s.tolerance.unwrap_or(default), 1e-12, 1e-2);
     let rosenbrock = |tableau, default| -> Result<Integrator, CaseError> {
         Ok(Integrator::RosenbrockW(RosenbrockW {
@@ -174,8 +170,8 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
             ..RosenbrockW::default()
         }))
     };
-    let integrator = match method {
-        Method::Dopri5 | Method::Auto => Integrator::Dopri5(Dopri5 {
+    let integrator = match s.method {
+        Method::Dopri5 => Integrator::Dopri5(Dopri5 {
             tolerance: tolerance(DOPRI5_TOLERANCE)?,
             max_step: positive("solver.max_step_s", s.max_step_s)?,
             ..Dopri5::default()

@@ -448,16 +448,15 @@ pub struct DropSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
-    /// The method measured fastest at equal accuracy for the case's bearings:
-    /// `ros34pw2` for ring ABs, `dopri5` when a ball-by-ball AB is in the case
-    /// (README, "Measured performance").
+    /// Explicit Dormand–Prince 5(4): the default, accurate to 1 % at its default
+    /// tolerance on every shipped case (README, "Measured performance").
     #[default]
-    Auto,
-    /// Explicit Dormand–Prince 5(4).
     Dopri5,
     /// Fixed-step classical RK4 (reference runs).
     Rk4,
-    /// Linearly implicit Rosenbrock-W 3(2): contact stiffness and the friction slope implicit.
+    /// Linearly implicit Rosenbrock-W 3(2): contact stiffness and the friction
+    /// slope implicit. 2–4× faster on ring-AB whirl drops, 137× with the text's
+    /// ε_f = 1e4; slower on bouncing drops and ball ABs (README).
     Ros34pw2,
     /// Linearly implicit Rosenbrock-W 2(1), the same stiff terms implicit.
     Ros2,
@@ -470,8 +469,8 @@ pub struct SolverSpec {
     #[serde(default)]
     pub method: Method,
     /// Relative error tolerance of the adaptive methods (absolute: tolerance ×
-    /// state scale). Default per method, each shown to hold every drop metric
-    /// within 1 % of a converged reference: dopri5 1e-7, ros34pw2 3e-6, ros2 1e-4.
+    /// state scale). Default per method: dopri5 1e-7, ros34pw2 3e-6, ros2 1e-4
+    /// (their accuracy: `case::build::DOPRI5_TOLERANCE` and docs/validation.md).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
     /// Largest step of the adaptive methods, s.
@@ -491,7 +490,7 @@ pub struct SolverSpec {
 impl Default for SolverSpec {
     fn default() -> Self {
         Self {
-            method: Method::Auto,
+            method: Method::Dopri5,
             tolerance: None,
             max_step_s: default_max_step(),
             rk4_step_s: default_rk4_step(),

@@ -13,7 +13,7 @@ use sha2::{Digest, Sha256};
 /// identity, so a store written by a model that computed other numbers for the
 /// same inputs (e.g. before issue #10's corrections) is refused on resume
 /// instead of mixed with new runs. Change it with any change that moves results.
-pub const PHYSICS_REVISION: &str = "2026-12-15 issue-13: ros34pw2 default for ring ABs, dopri5 at 1e-7 for ball ABs (on top of issue-10's Table 1, elastic-only damping, race inertia, ±τ0)";
+pub const PHYSICS_REVISION: &str = "2026-12-15 issue-13: dopri5 at 1e-7 with PI control and interpolated onsets (on top of issue-10's Table 1, elastic-only damping, race inertia, ±τ0)";
 use tokio::sync::mpsc;
 
 use super::error::StudyError;
