@@ -15,8 +15,14 @@ use super::gp::GaussianProcess;
 use super::normal::{ln_cdf, ln_h};
 use super::unit_box::{clamp, uniform};
 
-/// Smallest predictive standard deviation used, relative to the output scale.
+/// Smallest predictive standard deviation used, relative to the output scale
+/// of the GP's data ([`GaussianProcess::output_scale`]).
 const MIN_STD: f64 = 1e-9;
+
+/// The floor of a GP's predictive standard deviation, in its outputs' units.
+fn std_floor(gp: &GaussianProcess) -> f64 {
+    MIN_STD * gp.output_scale()
+}
 
 /// The surrogates of one proposal.
 pub struct Surrogates {
@@ -36,16 +42,16 @@ impl Surrogates {
         let mut a = 0.0;
         if let Some(best) = self.incumbent {
             let p = self.objective.predict(x);
-            let s = p.std_dev().max(MIN_STD);
+            let s = p.std_dev().max(std_floor(&self.objective));
             a += s.ln() + ln_h((best - p.mean) / s);
         }
         for g in &self.constraints {
             let p = g.predict(x);
-            a += ln_cdf(-p.mean / p.std_dev().max(MIN_STD));
+            a += ln_cdf(-p.mean / p.std_dev().max(std_floor(g)));
         }
         if let Some(g) = &self.success {
             let p = g.predict(x);
-            a += ln_cdf(p.mean / p.std_dev().max(MIN_STD));
+            a += ln_cdf(p.mean / p.std_dev().max(std_floor(g)));
         }
         a
     }
@@ -116,6 +122,29 @@ fn refine(f: &dyn Fn(&[f64]) -> f64, x0: &[f64]) -> (f64, Vec<f64>) {
 mod tests {
     use super::*;
     use rand::SeedableRng;
+
+    #[test]
+    fn the_standard_deviation_floor_is_relative_to_the_data() {
+        // A constraint measured in tiny units (1e-12): at a training point that is
+        // clearly infeasible, the probability of feasibility must be ~0 whatever the
+        // units. An absolute floor of 1e-9 would swamp the 1e-12 values and give ~½.
+        let hyper = super::super::gp::Hyperparameters { length_scales: vec![0.2], signal_variance: 1.0, noise_variance: 1e-10 };
+        let x: Vec<Vec<f64>> = (0..6).map(|i| vec![i as f64 / 5.0]).collect();
+        let g = |unit: f64| -> Vec<f64> { (0..6).map(|i| unit * (i as f64 - 1.5)).collect() };
+        let objective = GaussianProcess::new(x.clone(), &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0], hyper.clone()).unwrap();
+        let ln_p = |unit: f64| {
+            let s = Surrogates {
+                objective: objective.clone(),
+                constraints: vec![GaussianProcess::new(x.clone(), &g(unit), hyper.clone()).unwrap()],
+                success: None,
+                incumbent: None,
+            };
+            s.ln_acquisition(&[1.0]) // g = +3.5 units there: infeasible
+        };
+        let (small, large) = (ln_p(1e-12), ln_p(1.0));
+        assert!(large < -10.0, "{large}");
+        assert!((small - large).abs() < 1e-6 * large.abs(), "units change the acquisition: {small} vs {large}");
+    }
 
     #[test]
     fn maximiser_finds_an_interior_peak() {

@@ -191,6 +191,11 @@ impl GaussianProcess {
         Prediction { mean: self.y_mean + self.y_scale * mean, variance: self.y_scale * self.y_scale * variance }
     }
 
+    /// Scale of the outputs the GP was standardised by (their standard deviation), in y's units.
+    pub fn output_scale(&self) -> f64 {
+        self.y_scale
+    }
+
     pub fn hyperparameters(&self) -> &Hyperparameters {
         &self.hyper
     }
