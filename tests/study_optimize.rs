@@ -118,10 +118,37 @@ fn a_killed_optimisation_resumes_with_the_points_of_an_uninterrupted_run() {
     child.wait().unwrap();
     let partial = stored(&killed, "kill");
     assert!(partial.len() < 12, "killed after {} designs", partial.len());
+    // A stored design whose runs are not all done must be simulated again, not
+    // counted as "from the store": make the last completed design pending again
+    // (as a kill in the middle of its runs leaves it).
+    blocking(async {
+        let options = sqlx::sqlite::SqliteConnectOptions::new().filename(&killed);
+        let pool = sqlx::SqlitePool::connect_with(options).await.unwrap();
+        sqlx::query("UPDATE runs SET status = 'pending' WHERE design_index = (SELECT MAX(design_index) FROM runs WHERE status = 'done')")
+            .execute(&pool)
+            .await
+            .unwrap();
+        pool.close().await;
+    });
+    // Designs whose runs are all done: what the resumed run takes from the store.
+    let complete = blocking(async {
+        let store = Store::open_existing(&killed).await.unwrap();
+        let runs = store.runs(store.study("kill").await.unwrap().id).await.unwrap();
+        let mut by_design: std::collections::BTreeMap<i64, bool> = Default::default();
+        for r in &runs {
+            *by_design.entry(r.design_index).or_insert(true) &= r.status == "done";
+        }
+        by_design.values().filter(|&&done| done).count()
+    });
 
     for db in [&killed, &clean] {
         let out = catcher().args(["study", "optimize", "--quiet"]).arg(&study).arg("--db").arg(db).arg("--out").arg(dir.path().join("o2")).output().unwrap();
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        if db == &killed {
+            let text = String::from_utf8_lossy(&out.stdout);
+            let expected = format!("({complete} from the store,");
+            assert!(text.contains(&expected), "expected '{expected}' (designs complete at the kill) in: {text}");
+        }
     }
     let (resumed, uninterrupted) = (stored(&killed, "kill"), stored(&clean, "kill"));
     assert_eq!(resumed.len(), 12);

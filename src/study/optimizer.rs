@@ -200,11 +200,12 @@ impl StudyProblem<'_, '_> {
         let new: Vec<Assignment> = wanted.iter().skip(n_stored.saturating_sub(first)).cloned().collect();
         let range = first as i64..(first + points.len()) as i64;
         let events = self.events;
-        let (runs, simulated) = self.runtime.block_on(async {
+        let (runs, simulated, pending_designs) = self.runtime.block_on(async {
             if !new.is_empty() {
                 self.store.append_designs(self.study_id, n_stored, &new, &self.study.plan.samples).await?;
             }
             let tasks: Vec<_> = self.store.pending(self.study_id, false).await?.into_iter().filter(|t| range.contains(&t.design_index)).collect();
+            let pending_designs: std::collections::HashSet<i64> = tasks.iter().map(|t| t.design_index).collect();
             let progress = |done: usize, todo: usize| {
                 if let Ok(mut f) = events.lock() {
                     f(OptimizeEvent::Runs(done, todo));
@@ -212,10 +213,12 @@ impl StudyProblem<'_, '_> {
             };
             let (finished, _) = if tasks.is_empty() { (0, 0) } else { execute(&self.store, self.study, tasks, self.jobs, &progress).await? };
             let runs: Vec<_> = self.store.runs(self.study_id).await?.into_iter().filter(|r| range.contains(&r.design_index)).collect();
-            Ok::<_, StudyError>((runs, finished))
+            Ok::<_, StudyError>((runs, finished, pending_designs))
         })?;
         let results = designs(&runs, self.study.spec.aggregate.robust, &self.senses, &self.transform.limits);
-        st.reused += points.len() - new.len().min(points.len());
+        // From the store: designs stored before this batch whose runs were all done
+        // (a stored design with pending runs is simulated now, not reused).
+        st.reused += (first..(first + points.len()).min(n_stored)).filter(|i| !pending_designs.contains(&(*i as i64))).count();
         st.simulated_runs += simulated;
         st.stored.extend(new);
         st.next_index += points.len();
