@@ -301,3 +301,31 @@ fn a_metric_the_bearing_model_does_not_compute_is_refused_before_any_run() {
     assert!(e.contains("constraint[0].metric") && e.contains("life_drops") && e.contains("ball"), "{e}");
     assert!(!db.exists() || runs(&db, "ringlife").is_empty());
 }
+
+#[test]
+fn a_migration_error_that_cannot_succeed_fails_at_once_with_its_message() {
+    // A store written by a newer catcher (a migration this one does not know):
+    // retrying cannot help, so opening fails at once and says why.
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("newer.db");
+    blocking(async {
+        drop(Store::open(&db).await.unwrap());
+        let options = sqlx::sqlite::SqliteConnectOptions::new().filename(&db);
+        let pool = sqlx::SqlitePool::connect_with(options).await.unwrap();
+        sqlx::query(
+            "INSERT INTO _sqlx_migrations (version, description, success, checksum, execution_time) \
+             VALUES (9999, 'from a newer catcher', 1, x'00', 0)",
+        )
+        .execute(&pool)
+        .await
+        .unwrap();
+        pool.close().await;
+    });
+    let started = std::time::Instant::now();
+    let err = blocking(async { Store::open(&db).await.err().expect("a newer store must be refused") });
+    let waited = started.elapsed();
+    let message = err.to_string();
+    assert!(message.contains("migration") && message.contains("9999"), "{message}");
+    // The race retries wait 10 × 100 ms; an error that cannot succeed must not.
+    assert!(waited < Duration::from_millis(900), "waited {waited:?} before failing: {message}");
+}

@@ -99,19 +99,26 @@ impl Store {
 
     /// Opens (creating if needed) the database and applies the migrations: the
     /// writer's way in. A migration that races another process creating the
-    /// same file is retried once that process is done.
+    /// same file (database busy or locked, or the other process's migration
+    /// row already there) is retried once that process is done; any other
+    /// migration error (a database from a newer catcher, an edited migration)
+    /// cannot succeed on retry and fails at once with its message.
     pub async fn open(path: &Path) -> Result<Self, StudyError> {
         let pool = Self::connect(path, true).await?;
         let mut attempt = 0;
         loop {
             match sqlx::migrate!("./migrations").run(&pool).await {
                 Ok(()) => break,
-                Err(e) if attempt < 10 => {
+                Err(e) if attempt < 10 && is_race(&e) => {
                     attempt += 1;
-                    let _ = e;
                     tokio::time::sleep(Duration::from_millis(100)).await;
                 }
-                Err(e) => return Err(StudyError::Database { path: path.display().to_string(), message: e.to_string() }),
+                Err(e) => {
+                    return Err(StudyError::Database {
+                        path: path.display().to_string(),
+                        message: format!("cannot apply the store's migrations: {e}"),
+                    });
+                }
             }
         }
         Ok(Self { pool, path: path.to_path_buf() })
@@ -440,4 +447,17 @@ pub fn blocking<T>(future: impl std::future::Future<Output = T>) -> T {
         .build()
         .expect("a current-thread tokio runtime can always be built")
         .block_on(future)
+}
+
+/// Whether a migration error comes from another process migrating the same file.
+fn is_race(e: &sqlx::migrate::MigrateError) -> bool {
+    use sqlx::migrate::MigrateError;
+    let transient = |err: &sqlx::Error| {
+        let text = err.to_string().to_lowercase();
+        text.contains("locked") || text.contains("busy") || text.contains("unique constraint failed: _sqlx_migrations")
+    };
+    match e {
+        MigrateError::Execute(err) | MigrateError::ExecuteMigration(err, _) => transient(err),
+        _ => false,
+    }
 }
