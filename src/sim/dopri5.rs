@@ -5,7 +5,7 @@
 
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
 use super::onset::OnsetLocator;
-use super::step_control::PiController;
+use super::step_control::{PiController, retry_after_failure};
 
 /// Settings of the adaptive integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,7 +76,6 @@ impl Dopri5 {
         let mut h = self.initial_step.min(self.max_step);
         let mut control = PiController::new(5.0);
         let mut onset = OnsetLocator::new(n, n_ev, self.onset_tolerance);
-        let mut onset_tries = 0;
 
         while t < t_end {
             let h_try = h.min(self.max_step).min(t_end - t);
@@ -108,43 +107,22 @@ impl Dopri5 {
             }
             let err = (err2 / n as f64).sqrt();
 
-            if !err.is_finite() || !all_finite(&y_new) {
-                if h_try <= self.min_step {
-                    return Err(IntegrationError::NonFinite { t, stats });
-                }
-                h = control.rejected(h_try, f64::INFINITY);
-                stats.rejected_steps += 1;
-                continue;
-            }
-            if err > 1.0 {
-                stats.rejected_steps += 1;
-                h = control.rejected(h_try, err);
-                if h < self.min_step {
-                    return Err(IntegrationError::StepUnderflow { t, h, stats });
-                }
+            let finite = all_finite(&y_new);
+            if !finite || !err.is_finite() || err > 1.0 {
+                h = retry_after_failure(&mut control, h_try, err, finite, self.min_step, t, &mut stats)?;
                 continue;
             }
 
             // Contact onset: land on it instead of stepping through.
             if n_ev > 0 {
                 sys.events(&y_new, &mut ev_new);
-                if onset_tries < 3 {
-                    let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &k[0], f1: &k[6] };
-                    if let Some(theta) = onset.locate(sys, &step, &ev_old, &ev_new) {
-                        if h_try * theta > self.min_step * 10.0 {
-                            if onset_tries == 0 {
-                                stats.onsets += 1;
-                            }
-                            onset_tries += 1;
-                            stats.onset_retries += 1;
-                            h = h_try * theta.clamp(0.01, 0.999);
-                            continue;
-                        }
-                    }
+                let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &k[0], f1: &k[6] };
+                if let Some(h_retry) = onset.retry_step(sys, &step, &ev_old, &ev_new, self.min_step, &mut stats) {
+                    h = h_retry;
+                    continue;
                 }
                 std::mem::swap(&mut ev_old, &mut ev_new);
             }
-            onset_tries = 0;
 
             let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &k[0], f1: &k[6] };
             let verdict = observer.observe(&step);

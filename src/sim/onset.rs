@@ -5,7 +5,7 @@
 //! just inside the contact. Impacts are then resolved from their first instant
 //! without a chain of trial steps.
 
-use super::ode::{OdeSystem, Step};
+use super::ode::{IntegrationStats, OdeSystem, Step};
 
 /// Finds the earliest contact onset within a step.
 pub(crate) struct OnsetLocator {
@@ -13,11 +13,44 @@ pub(crate) struct OnsetLocator {
     tolerance: f64,
     y: Vec<f64>,
     g: Vec<f64>,
+    /// Retries spent on the current step.
+    tries: u32,
 }
+
+/// Retries of one step before it is accepted as it is.
+const MAX_TRIES: u32 = 3;
 
 impl OnsetLocator {
     pub(crate) fn new(n: usize, n_events: usize, tolerance: f64) -> Self {
-        Self { tolerance, y: vec![0.0; n], g: vec![0.0; n_events] }
+        Self { tolerance, y: vec![0.0; n], g: vec![0.0; n_events], tries: 0 }
+    }
+
+    /// The size to retry `step` with if it closes a contact too deeply (counted
+    /// in `stats`), or `None` when the step may be accepted.
+    pub(crate) fn retry_step<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        step: &Step,
+        g_old: &[f64],
+        g_new: &[f64],
+        min_step: f64,
+        stats: &mut IntegrationStats,
+    ) -> Option<f64> {
+        let h = step.t1 - step.t0;
+        if self.tries < MAX_TRIES {
+            if let Some(theta) = self.locate(sys, step, g_old, g_new) {
+                if h * theta > min_step * 10.0 {
+                    if self.tries == 0 {
+                        stats.onsets += 1;
+                    }
+                    self.tries += 1;
+                    stats.onset_retries += 1;
+                    return Some(h * theta.clamp(0.01, 0.999));
+                }
+            }
+        }
+        self.tries = 0;
+        None
     }
 
     /// Fraction θ ∈ (0, 1) of the step at which the first contact that this step

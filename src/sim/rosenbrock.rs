@@ -19,7 +19,7 @@
 use super::low_rank::{LowRankJacobian, SmallShift};
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
 use super::onset::OnsetLocator;
-use super::step_control::PiController;
+use super::step_control::{PiController, retry_after_failure};
 
 /// Coefficients of a Rosenbrock-W method in the (α, γ) form:
 /// `Y_i = y + Σ_{j<i} α_ij k_j`, `(I − hγT) k_i = h f(Y_i) + hT Σ_{j<i} γ_ij k_j`,
@@ -133,7 +133,6 @@ impl RosenbrockW {
         sys.rhs(t, &y, &mut f0);
         stats.rhs_evaluations += 1;
         let mut h = self.initial_step.min(self.max_step);
-        let mut onset_tries = 0;
         let mut jacobian_fresh = false;
         // The Woodbury algebra is done in the r-dimensional space of the stiff
         // terms: C = VᵀU, q_j = Vᵀk_j, so a stage costs r dot products and r axpys.
@@ -220,20 +219,9 @@ impl RosenbrockW {
             }
             let err = (err2 / n as f64).sqrt();
 
-            if singular || !err.is_finite() || !all_finite(&y_new) {
-                if h_try <= self.min_step {
-                    return Err(IntegrationError::NonFinite { t, stats });
-                }
-                h = control.rejected(h_try, f64::INFINITY);
-                stats.rejected_steps += 1;
-                continue;
-            }
-            if err > 1.0 {
-                stats.rejected_steps += 1;
-                h = control.rejected(h_try, err);
-                if h < self.min_step {
-                    return Err(IntegrationError::StepUnderflow { t, h, stats });
-                }
+            let finite = !singular && all_finite(&y_new);
+            if !finite || !err.is_finite() || err > 1.0 {
+                h = retry_after_failure(&mut control, h_try, err, finite, self.min_step, t, &mut stats)?;
                 continue;
             }
 
@@ -244,22 +232,12 @@ impl RosenbrockW {
             if n_ev > 0 {
                 sys.events(&y_new, &mut ev_new);
                 let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &f0, f1: &f1 };
-                if onset_tries < 3 {
-                    if let Some(theta) = onset.locate(sys, &step, &ev_old, &ev_new) {
-                        if h_try * theta > self.min_step * 10.0 {
-                            if onset_tries == 0 {
-                                stats.onsets += 1;
-                            }
-                            onset_tries += 1;
-                            stats.onset_retries += 1;
-                            h = h_try * theta.clamp(0.01, 0.999);
-                            continue;
-                        }
-                    }
+                if let Some(h_retry) = onset.retry_step(sys, &step, &ev_old, &ev_new, self.min_step, &mut stats) {
+                    h = h_retry;
+                    continue;
                 }
                 std::mem::swap(&mut ev_old, &mut ev_new);
             }
-            onset_tries = 0;
 
             let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &f0, f1: &f1 };
             let verdict = observer.observe(&step);

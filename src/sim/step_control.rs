@@ -4,6 +4,8 @@
 //! controller `h ← h · 0.9 err^(−1/k)` it damps the oscillation between
 //! accepted and rejected steps that a step held near a stability limit shows.
 
+use super::ode::{IntegrationError, IntegrationStats};
+
 /// PI step-size controller for an error estimate of order `k` (err ∝ h^k).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PiController {
@@ -54,6 +56,32 @@ impl PiController {
         let factor = if err.is_finite() { (self.safety * err.powf(-self.elementary)).max(self.min_factor) } else { 0.1 };
         h * factor
     }
+}
+
+/// After a step of size `h` failed (normalised error `err`, or a non-finite
+/// state): the size to retry with, or why integration cannot go on.
+pub(crate) fn retry_after_failure(
+    control: &mut PiController,
+    h: f64,
+    err: f64,
+    finite: bool,
+    min_step: f64,
+    t: f64,
+    stats: &mut IntegrationStats,
+) -> Result<f64, IntegrationError> {
+    if !finite || !err.is_finite() {
+        if h <= min_step {
+            return Err(IntegrationError::NonFinite { t, stats: *stats });
+        }
+        stats.rejected_steps += 1;
+        return Ok(control.rejected(h, f64::INFINITY));
+    }
+    stats.rejected_steps += 1;
+    let next = control.rejected(h, err);
+    if next < min_step {
+        return Err(IntegrationError::StepUnderflow { t, h: next, stats: *stats });
+    }
+    Ok(next)
 }
 
 #[cfg(test)]
