@@ -6,6 +6,7 @@ pub mod component;
 pub mod contact;
 pub mod material;
 pub mod rotor;
+pub mod squeeze_film;
 pub mod support;
 pub mod thermal;
 
