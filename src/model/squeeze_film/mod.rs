@@ -14,10 +14,12 @@
 //!   (eq. 44 and the linear bulk-flow model), for validation.
 
 pub mod film;
+pub mod film_table;
 pub mod layered_annulus;
 pub mod mesh;
 pub mod reynolds;
 
 pub use film::{Cavitation, FilmZone, FluidInertia, SqueezeFilm};
+pub use film_table::FilmTable;
 pub use mesh::FilmMesh;
 pub use reynolds::{FilmForce, ReynoldsSolver};

@@ -186,21 +186,31 @@ impl ReynoldsSolver {
     }
 }
 
-/// `F = −Σ p_i w_i` over the nodes where the film holds, for the squeeze
-/// pressure and the two unit-acceleration pressures.
+/// `F = −Σ p_i w_i`: the squeeze force over the nodes where the film holds,
+/// the added mass from the two unit-acceleration pressures.
+///
+/// With Gümbel's condition the added mass is half the full film's. Cutting
+/// the inertia pressure to the squeeze pressure's positive region, as the
+/// force is cut, gives an indefinite matrix at large ε (eigenvalues below
+/// −10 kg at ε = 0.7 on the Table 5 damper), which would make the race's
+/// mass matrix M_OR + M_a of eq. (55) singular; at the centre that cut gives
+/// exactly ½ M_full (any half-plane holds half of ∫cos²θ and none of
+/// ∫cos θ sin θ), the π-film added mass of San Andrés & Vance, which catcher
+/// keeps at every ε (docs/assumptions.md, "Squeeze film").
 pub(super) fn integrate_force(weights: &[[f64; 2]], cavitation: Cavitation, squeeze: &[f64], unit: [&[f64]; 2]) -> FilmForce {
     let mut f = FilmForce::default();
+    let share = if cavitation == Cavitation::Gumbel { 0.5 } else { 1.0 };
     for (i, w) in weights.iter().enumerate() {
+        for k in 0..2 {
+            // Λ_jk = −Σ p_k,i w_i,j; M_a = −Λ.
+            f.added_mass[0][k] += share * unit[k][i] * w[0];
+            f.added_mass[1][k] += share * unit[k][i] * w[1];
+        }
         if cavitation == Cavitation::Gumbel && squeeze[i] < 0.0 {
             continue;
         }
         f.damping[0] -= squeeze[i] * w[0];
         f.damping[1] -= squeeze[i] * w[1];
-        for k in 0..2 {
-            // Λ_jk = −Σ p_k,i w_i,j; M_a = −Λ.
-            f.added_mass[0][k] += unit[k][i] * w[0];
-            f.added_mass[1][k] += unit[k][i] * w[1];
-        }
     }
     f
 }

@@ -1,0 +1,189 @@
+//! The film solved once per eccentricity ratio, in the frame of the
+//! eccentricity: the fast path of a drop.
+//!
+//! At a given displacement e the pressure is linear in the velocity and the
+//! acceleration (eq. 44), and the film looks the same from every direction of
+//! e. So with e along θ′ = 0 at ε = |e|/c the four unit fields — radial and
+//! tangential velocity, radial and tangential acceleration — are solved by
+//! the reference finite elements on an ε grid once. At run time v is turned
+//! into that frame, the squeeze pressure `v_r p_vr + v_t p_vt` is interpolated
+//! in ε, the cavitation model applied node by node and the force and added
+//! mass (tabulated) turned back. With a full film the integrals are tabulated too.
+//! Nothing is fitted: the table is the reference solve on a grid in ε, whose
+//! spacing `s = ln(1/(1 − ε))` is uniform (fields grow like (1 − ε)^(−3/2…−3)).
+
+use super::film::{Cavitation, SqueezeFilm};
+use super::reynolds::{Drive, FilmForce, ReynoldsSolver, integrate_force};
+
+/// Largest eccentricity ratio the table covers; beyond it the film force is
+/// that of `MAX_ECCENTRICITY` (the race meets the bore at ε = 1, a contact of
+/// the support).
+pub const MAX_ECCENTRICITY: f64 = 0.95;
+
+/// Unit pressure fields at one eccentricity ratio.
+#[derive(Debug, Clone)]
+struct Fields {
+    /// Per node: [p_vr, p_vt], the squeeze pressures of unit radial and tangential velocity.
+    p: Vec<[f64; 2]>,
+    /// Full-film integrals: damping `C′` (N·s/m) and added mass `M′` (kg) in the
+    /// eccentricity frame, `F′ = −C′ v′`.
+    damping: [[f64; 2]; 2],
+    added_mass: [[f64; 2]; 2],
+}
+
+/// The tabulated film.
+#[derive(Debug, Clone)]
+pub struct FilmTable {
+    pub film: SqueezeFilm,
+    weights: Vec<[f64; 2]>,
+    /// Grid step in s = ln(1/(1 − ε)).
+    ds: f64,
+    fields: Vec<Fields>,
+}
+
+impl FilmTable {
+    /// Tabulates the film on `n` eccentricity ratios from 0 to [`MAX_ECCENTRICITY`].
+    pub fn new(solver: &ReynoldsSolver, n: usize) -> Self {
+        let film = solver.film.clone();
+        let s_max = (1.0 / (1.0 - MAX_ECCENTRICITY)).ln();
+        let ds = s_max / (n - 1) as f64;
+        let weights = solver.mesh.force_weight.clone();
+        let fields = (0..n)
+            .map(|k| {
+                let eps = 1.0 - (-(k as f64) * ds).exp();
+                let e = [eps * film.clearance, 0.0];
+                let drives = [
+                    Drive::Velocity([1.0, 0.0]),
+                    Drive::Velocity([0.0, 1.0]),
+                    Drive::Acceleration([1.0, 0.0]),
+                    Drive::Acceleration([0.0, 1.0]),
+                ];
+                let f = solver.pressures(e, &drives);
+                let p = (0..weights.len()).map(|i| [f[0][i], f[1][i]]).collect();
+                let r = integrate_force(&weights, Cavitation::None, &f[0], [&f[2], &f[3]]);
+                let t = integrate_force(&weights, Cavitation::None, &f[1], [&f[2], &f[3]]);
+                Fields { p, damping: [[-r.damping[0], -t.damping[0]], [-r.damping[1], -t.damping[1]]], added_mass: r.added_mass }
+            })
+            .collect();
+        Self { film, weights, ds, fields }
+    }
+
+    /// Film force at journal displacement `e` (m) and velocity `v` (m/s).
+    pub fn force(&self, e: [f64; 2], v: [f64; 2]) -> FilmForce {
+        let norm = (e[0] * e[0] + e[1] * e[1]).sqrt();
+        let (c, s) = if norm > 1e-12 * self.film.clearance { (e[0] / norm, e[1] / norm) } else { (1.0, 0.0) };
+        let eps = (norm / self.film.clearance).min(MAX_ECCENTRICITY);
+        let v_local = [c * v[0] + s * v[1], -s * v[0] + c * v[1]];
+        let x = (1.0 / (1.0 - eps)).ln() / self.ds;
+        let k = (x.floor() as usize).min(self.fields.len() - 2);
+        let w = x - k as f64;
+        let (a, b) = (&self.fields[k], &self.fields[k + 1]);
+        let local = match self.film.cavitation {
+            Cavitation::None => {
+                let lerp = |p: f64, q: f64| (1.0 - w) * p + w * q;
+                let cm = |i: usize, j: usize| lerp(a.damping[i][j], b.damping[i][j]);
+                FilmForce {
+                    damping: [
+                        -(cm(0, 0) * v_local[0] + cm(0, 1) * v_local[1]),
+                        -(cm(1, 0) * v_local[0] + cm(1, 1) * v_local[1]),
+                    ],
+                    added_mass: [0, 1].map(|i| [0, 1].map(|j| lerp(a.added_mass[i][j], b.added_mass[i][j]))),
+                }
+            }
+            Cavitation::Gumbel => {
+                let mut f = FilmForce {
+                    added_mass: [0, 1].map(|i| [0, 1].map(|j| 0.5 * ((1.0 - w) * a.added_mass[i][j] + w * b.added_mass[i][j]))),
+                    ..FilmForce::default()
+                };
+                for ((pa, pb), wt) in a.p.iter().zip(&b.p).zip(&self.weights) {
+                    let squeeze = (1.0 - w) * (v_local[0] * pa[0] + v_local[1] * pa[1]) + w * (v_local[0] * pb[0] + v_local[1] * pb[1]);
+                    if squeeze > 0.0 {
+                        f.damping[0] -= squeeze * wt[0];
+                        f.damping[1] -= squeeze * wt[1];
+                    }
+                }
+                f
+            }
+        };
+        // Back to the fixed frame: F = R F′, M = R M′ Rᵀ.
+        let rot = [[c, -s], [s, c]];
+        let mut out = FilmForce::default();
+        for i in 0..2 {
+            out.damping[i] = rot[i][0] * local.damping[0] + rot[i][1] * local.damping[1];
+            for j in 0..2 {
+                let mut m = 0.0;
+                for p in 0..2 {
+                    for q in 0..2 {
+                        m += rot[i][p] * local.added_mass[p][q] * rot[j][q];
+                    }
+                }
+                out.added_mass[i][j] = m;
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::squeeze_film::FluidInertia;
+
+    fn close(a: FilmForce, b: FilmForce, tol: f64) -> bool {
+        let fa = a.damping[0].hypot(a.damping[1]).max(b.damping[0].hypot(b.damping[1]));
+        let ma = a.added_mass[0][0].abs().max(a.added_mass[1][1].abs());
+        (0..2).all(|i| (a.damping[i] - b.damping[i]).abs() <= tol * fa)
+            && (0..2).all(|i| (0..2).all(|j| (a.added_mass[i][j] - b.added_mass[i][j]).abs() <= tol * ma))
+    }
+
+    /// The table reproduces the reference solve: within 0.5 % where the mesh
+    /// is aligned with the eccentricity (only the ε interpolation differs), and
+    /// within 2 % in any direction up to ε = 0.75 (the reference mesh is fixed
+    /// to the housing, so the two differ by the mesh's own error, which at
+    /// ε = 0.9 on 48 nodes reaches 3 % in the cross added mass; the Gümbel
+    /// cut falls node by node, an O(Δθ) error of 1–3 % on 48 nodes).
+    #[test]
+    fn table_reproduces_the_reference_solve() {
+        for cav in [Cavitation::Gumbel, Cavitation::None] {
+            for inertia in [FluidInertia::Flux, FluidInertia::Source] {
+                let mut film = SqueezeFilm::centre_grooved(0.0635, 0.254e-3, 0.0635, 0.0127, 20.0, 3e-3, 785.0, (48, 6, 2));
+                film.cavitation = cav;
+                film.inertia = inertia;
+                let reference = ReynoldsSolver::new(film);
+                let table = FilmTable::new(&reference, 64);
+                let c = 0.254e-3;
+                for (eps, v) in [(0.0, [0.3, 0.1]), (0.37, [-0.2, 0.5]), (0.71, [0.4, 0.4]), (0.9, [-0.1, -0.3])] {
+                    let e = [eps * c, 0.0];
+                    assert!(close(table.force(e, v), reference.force(e, v), 5e-3), "{cav:?} ε {eps}: {:?} vs {:?}", table.force(e, v), reference.force(e, v));
+                    if eps > 0.75 {
+                        continue;
+                    }
+                    let turn: f64 = 0.77;
+                    let e = [eps * c * turn.cos(), eps * c * turn.sin()];
+                    let tol = if cav == Cavitation::Gumbel { 3e-2 } else { 1e-2 };
+                    assert!(close(table.force(e, v), reference.force(e, v), tol), "{cav:?} ε {eps} turned: {:?} vs {:?}", table.force(e, v), reference.force(e, v));
+                }
+            }
+        }
+    }
+
+    /// The race's mass matrix stays well posed: the added mass is symmetric
+    /// and positive definite at every eccentricity, and grows towards ε → 1.
+    #[test]
+    fn added_mass_is_symmetric_positive_definite_and_grows_with_eccentricity() {
+        let film = SqueezeFilm::centre_grooved(0.0635, 0.254e-3, 0.0635, 0.0127, 20.0, 3e-3, 785.0, (48, 6, 2));
+        let table = FilmTable::new(&ReynoldsSolver::new(film), 64);
+        let mut last = 0.0;
+        for k in 0..10 {
+            let eps = 0.1 * k as f64 * 0.95;
+            let turn = 0.3 * k as f64;
+            let m = table.force([eps * 0.254e-3 * turn.cos(), eps * 0.254e-3 * turn.sin()], [0.1, 0.2]).added_mass;
+            assert!((m[0][1] - m[1][0]).abs() < 1e-9 * m[0][0].abs(), "{m:?}");
+            let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+            assert!(m[0][0] > 0.0 && det > 0.0, "ε {eps}: {m:?}");
+            let trace = m[0][0] + m[1][1];
+            assert!(trace > last, "ε {eps}: {trace} after {last}");
+            last = trace;
+        }
+    }
+}
