@@ -255,6 +255,7 @@ fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String, base_dir: &std::pa
                 n_rings: positive(&f("support.n_rings"), *n_rings)?,
             })
         }
+        SupportSpec::Sfd(sfd) => Support::Sfd(super::damper::squeeze_film_damper(sfd, f)?),
         SupportSpec::Fixed { stiffness_n_per_m, damping_ns_per_m } => Support::Fixed(LinearMount {
             stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
             damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
@@ -394,7 +395,15 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
     let inner_race_spin_inertia = inner_race_mass * ((inner_raceway / 2.0).powi(2) + (bore / 2.0).powi(2)) / 2.0;
     let shaft = rotor.elements[at.min(n_nodes - 2)].material;
     let ball_mass = material.density * pi * d.powi(3) / 6.0;
-    let outer_race_mass = ring(outer_diameter, outer_raceway);
+    // A damper journal wider than the bearing's OD is a steel sleeve on the
+    // outer race, moving with it (docs/assumptions.md, "Squeeze film").
+    let sleeve_mass = match &b.support {
+        SupportSpec::Sfd(sfd) if sfd.diameter_mm * MM > outer_diameter => {
+            material.density * pi / 4.0 * ((sfd.diameter_mm * MM).powi(2) - outer_diameter.powi(2)) * (sfd.length_mm * MM)
+        }
+        _ => 0.0,
+    };
+    let outer_race_mass = ring(outer_diameter, outer_raceway) + sleeve_mass;
     let cage_mass = match b.cage_mass_kg {
         Some(m) => non_negative(&f("cage_mass_kg"), m)?,
         None => 0.1 * g.n_balls as f64 * ball_mass,
@@ -435,6 +444,10 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
             specific_heat: cp,
             expansion: non_negative(&f("thermal.expansion_per_k"), th.expansion_per_k)?,
             poisson: material.poisson_ratio,
+            support_resistance: match &b.support {
+                SupportSpec::Sfd(sfd) => super::damper::film_thermal_resistance(sfd, &f)?,
+                _ => 0.0,
+            },
         }))
     } else {
         None

@@ -7,6 +7,7 @@
 
 pub mod bearing_catalogue;
 mod build;
+mod damper;
 mod error;
 mod overrides;
 mod spec;

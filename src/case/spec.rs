@@ -424,10 +424,118 @@ pub enum SupportSpec {
         #[serde(default = "default_fit_error")]
         target_error: f64,
     },
+    /// Race in a centre-grooved squeeze-film damper on a squirrel cage
+    /// (chapter III, Table 5).
+    Sfd(SfdSpec),
 }
 
 fn default_rings() -> f64 {
     2.0
+}
+
+/// A centre-grooved squeeze-film damper (Table 5 names).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SfdSpec {
+    /// Squirrel-cage (centring spring) stiffness, N/m; default 5e8.
+    #[serde(default = "default_cage_k")]
+    pub k_n_per_m: f64,
+    /// Squirrel-cage structural damping, N·s/m; default 0.
+    #[serde(default)]
+    pub damping_ns_per_m: f64,
+    /// Radial clearance of the film lands, mm.
+    pub film_clearance_mm: f64,
+    /// Damper (journal) diameter, mm.
+    pub diameter_mm: f64,
+    /// Total damper length, groove included, mm.
+    pub length_mm: f64,
+    /// Central groove length, mm; 0 for a plain damper.
+    #[serde(default)]
+    pub groove_length_mm: f64,
+    /// Effective groove clearance / film clearance; default 20 (Table 5).
+    #[serde(default = "default_groove_ratio")]
+    pub groove_clearance_ratio: f64,
+    pub viscosity_pa_s: f64,
+    pub density_kg_m3: f64,
+    /// Temporal fluid inertia of eq. (44); default on.
+    #[serde(default = "yes")]
+    pub fluid_inertia: bool,
+    #[serde(default)]
+    pub fluid_inertia_form: FluidInertiaFormSpec,
+    #[serde(default)]
+    pub cavitation: CavitationSpec,
+    /// Film nodes around the circumference; default 48.
+    #[serde(default = "default_mesh_circumferential")]
+    pub mesh_circumferential: usize,
+    /// Axial elements per land; default 6.
+    #[serde(default = "default_mesh_land")]
+    pub mesh_axial_land: usize,
+    /// Axial elements across the groove; default 2.
+    #[serde(default = "default_mesh_groove")]
+    pub mesh_axial_groove: usize,
+    #[serde(default)]
+    pub film_solver: FilmSolverSpec,
+    /// Oil thermal conductivity for the film's resistance, eq. (56), W/(m·K); default 0.13.
+    #[serde(default = "default_oil_conductivity")]
+    pub oil_conductivity_w_per_m_k: f64,
+    /// Stiffness of the race against the damper bore once the film closes, N/m; default 1e10.
+    #[serde(default = "default_bore_contact")]
+    pub bore_contact_n_per_m: f64,
+}
+
+/// Cavitation model of a squeeze film.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CavitationSpec {
+    /// Gümbel's π-film (negative pressures set to ambient).
+    #[default]
+    Gumbel,
+    /// Full film.
+    None,
+}
+
+/// Where the temporal fluid inertia of eq. (44) acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FluidInertiaFormSpec {
+    /// As eq. (44) prints it, a volume source (the dissertation's model).
+    #[default]
+    Eq44,
+    /// On the flow (equals eq. 44 in a uniform film, bulk flow at first order in a grooved one).
+    Flux,
+}
+
+/// How a squeeze film is evaluated in a drop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FilmSolverSpec {
+    /// The finite-element solve tabulated over the eccentricity (fast).
+    #[default]
+    Table,
+    /// The finite-element solve at every evaluation.
+    Reference,
+}
+
+fn default_cage_k() -> f64 {
+    5e8
+}
+fn default_groove_ratio() -> f64 {
+    20.0
+}
+fn default_mesh_circumferential() -> usize {
+    48
+}
+fn default_mesh_land() -> usize {
+    6
+}
+fn default_mesh_groove() -> usize {
+    2
+}
+fn default_oil_conductivity() -> f64 {
+    0.13
+}
+fn default_bore_contact() -> f64 {
+    1e10
 }
 fn default_fit_error() -> f64 {
     0.05

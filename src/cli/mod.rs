@@ -8,6 +8,7 @@ mod fit_oring;
 mod modes;
 mod optimize;
 mod rainflow;
+mod sfd_coefficients;
 mod simulate;
 mod study;
 mod thermal_network;
@@ -50,6 +51,8 @@ pub enum Command {
     ThermalNetwork(thermal_network::Args),
     /// Fit a stable, passive rational model to O-ring stiffness data.
     FitOring(fit_oring::Args),
+    /// Damping and added mass of a squeeze-film damper on a small centred orbit (Fig. 27, Table 3).
+    SfdCoefficients(sfd_coefficients::Args),
     /// Write the illustrative (synthetic) O-ring data sets.
     OringSynthetic(fit_oring::SyntheticArgs),
 }
@@ -90,6 +93,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::BearingStiffness(a) => bearing_stiffness::run(a),
         Command::ThermalNetwork(a) => thermal_network::run(a),
         Command::FitOring(a) => fit_oring::run(a),
+        Command::SfdCoefficients(a) => sfd_coefficients::run(a),
         Command::OringSynthetic(a) => fit_oring::synthetic(a),
     }
 }

@@ -291,8 +291,10 @@ impl Component for BallBearing {
         let housing = self.support.evaluate([x[6], x[7]], [x[8], x[9]], &x[n..], &mut dx[n..]);
         dx[6] = x[8];
         dx[7] = x[9];
-        dx[8] = (f_outer[0] + housing[0]) / self.outer_race_mass;
-        dx[9] = (f_outer[1] + housing[1]) / self.outer_race_mass - self.gravity;
+        // (M_OR + M_a) a = F_balls + F_support − M_OR g, eq. (55).
+        let m_o = self.outer_race_mass;
+        let net = [f_outer[0] + housing.force[0], f_outer[1] + housing.force[1] - m_o * self.gravity];
+        [dx[8], dx[9]] = housing.acceleration(m_o, net);
         dx[10] = self.cage_speed(x[4]);
         PortLoad { force: on_shaft, spin_torque: -self.shaft.shaft_radius * s.friction_force }
     }

@@ -63,8 +63,8 @@ impl Component for RingBearing {
         let housing = self.support.evaluate([own[0], own[1]], [own[2], own[3]], support_x, d_support);
         d_own[0] = own[2];
         d_own[1] = own[3];
-        d_own[2] = (housing[0] - on_shaft[0]) / self.mass;
-        d_own[3] = (housing[1] - on_shaft[1]) / self.mass - self.gravity;
+        let net = [housing.force[0] - on_shaft[0], housing.force[1] - on_shaft[1] - self.mass * self.gravity];
+        [d_own[2], d_own[3]] = housing.acceleration(self.mass, net);
         let race_torque = self.shaft.race_radius() * s.friction_force + self.drag.torque(own[4], s.normal_force);
         d_own[4] = race_torque / self.spin_inertia;
         PortLoad { force: on_shaft, spin_torque: -self.shaft.shaft_radius * s.friction_force }

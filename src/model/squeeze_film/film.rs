@@ -22,11 +22,12 @@ pub enum FluidInertia {
     /// As eq. (44) prints it, a volume source ρh²/(12μ) ∂²h/∂t². Exact to
     /// first order in the squeeze Reynolds number where the thickness is
     /// uniform; across a land–groove step it drops the term ∇(ρh²/12μ)·∂q/∂t.
+    /// The dissertation's model and catcher's default.
     Source,
     /// On the flow, `q = −h³/(12μ) ∇p − ρh²/(12μ) ∂q/∂t`, to first order:
     /// `∇·(h³/(12μ) ∇p) = ∂h/∂t − ∇·(ρh²/(12μ) ∂q₀/∂t)` with q₀ the squeeze
     /// flow. Equal to `Source` in a uniform film, and to the linear bulk-flow
-    /// model of Delgado [7] at first order in a grooved one (the default).
+    /// model of Delgado [7] at first order in a grooved one.
     Flux,
 }
 
@@ -84,7 +85,7 @@ impl SqueezeFilm {
             zones.push(FilmZone { length: groove_length, clearance: groove_clearance_ratio * clearance, elements: groove_elements });
         }
         zones.push(FilmZone { length: land, clearance, elements: land_elements });
-        Self { radius, clearance, zones, viscosity, density, inertia: FluidInertia::Flux, cavitation: Cavitation::Gumbel, n_theta }
+        Self { radius, clearance, zones, viscosity, density, inertia: FluidInertia::Source, cavitation: Cavitation::Gumbel, n_theta }
     }
 
     /// Total axial length, m.

@@ -1,6 +1,6 @@
 //! Isotropic linear spring–damper mount of the race (housing fit or squirrel cage).
 
-use super::SupportLaw;
+use super::{SupportLaw, SupportReaction};
 
 /// `F = −k u − c u̇`, isotropic in the y–z plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -12,11 +12,11 @@ pub struct LinearMount {
 }
 
 impl SupportLaw for LinearMount {
-    fn evaluate(&self, u: [f64; 2], v: [f64; 2], _x: &[f64], _dx: &mut [f64]) -> [f64; 2] {
-        [
+    fn evaluate(&self, u: [f64; 2], v: [f64; 2], _x: &[f64], _dx: &mut [f64]) -> SupportReaction {
+        SupportReaction::force([
             -self.stiffness * u[0] - self.damping * v[0],
             -self.stiffness * u[1] - self.damping * v[1],
-        ]
+        ])
     }
     fn potential_energy(&self, u: [f64; 2], _x: &[f64]) -> f64 {
         0.5 * self.stiffness * (u[0] * u[0] + u[1] * u[1])

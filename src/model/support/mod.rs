@@ -7,9 +7,37 @@
 
 mod linear_mount;
 mod oring;
+mod sfd;
 
 pub use linear_mount::LinearMount;
 pub use oring::OringMount;
+pub use sfd::{FilmSolver, SqueezeFilmDamper};
+
+/// What the housing does to the race at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SupportReaction {
+    /// Force of the housing on the race, N.
+    pub force: [f64; 2],
+    /// Mass the support adds to the race's own, kg (a squeeze film's
+    /// −Λ of eq. 55; zero for springs and O-rings).
+    pub added_mass: [[f64; 2]; 2],
+}
+
+impl SupportReaction {
+    pub fn force(force: [f64; 2]) -> Self {
+        Self { force, added_mass: [[0.0; 2]; 2] }
+    }
+
+    /// Acceleration of a race of mass `mass` under the net force `net` (housing
+    /// included), `(m I + M_a) a = net` (eq. 55), m/s².
+    #[inline]
+    pub fn acceleration(&self, mass: f64, net: [f64; 2]) -> [f64; 2] {
+        let m = &self.added_mass;
+        let (a, b, c, d) = (mass + m[0][0], m[0][1], m[1][0], mass + m[1][1]);
+        let det = a * d - b * c;
+        [(d * net[0] - b * net[1]) / det, (a * net[1] - c * net[0]) / det]
+    }
+}
 
 /// The contract every support meets.
 pub trait SupportLaw {
@@ -21,9 +49,9 @@ pub trait SupportLaw {
     fn initial_state(&self, _x: &mut [f64]) {}
     /// Typical magnitude of each internal state, for error control.
     fn state_scales(&self, _scale: &mut [f64]) {}
-    /// Force of the housing on the race, N, for race displacement `u` (m) and
+    /// Reaction of the housing on the race for race displacement `u` (m) and
     /// velocity `v` (m/s); writes the internal state rates into `dx`.
-    fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> [f64; 2];
+    fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> SupportReaction;
     /// Energy stored in the support, J (for conservation checks).
     fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64;
 }
@@ -37,6 +65,8 @@ pub enum Support {
     Spring(LinearMount),
     /// Race in elastomer O-rings (chapter V).
     Oring(OringMount),
+    /// Race in a centre-grooved squeeze-film damper on a squirrel cage (chapter III).
+    Sfd(SqueezeFilmDamper),
 }
 
 impl Support {
@@ -44,6 +74,7 @@ impl Support {
         match self {
             Support::Fixed(m) | Support::Spring(m) => m,
             Support::Oring(m) => m,
+            Support::Sfd(m) => m,
         }
     }
     pub fn kind(&self) -> &'static str {
@@ -51,6 +82,7 @@ impl Support {
             Support::Fixed(_) => "fixed",
             Support::Spring(_) => "spring",
             Support::Oring(_) => "oring",
+            Support::Sfd(_) => "sfd",
         }
     }
 }
@@ -65,10 +97,11 @@ impl SupportLaw for Support {
     fn state_scales(&self, scale: &mut [f64]) {
         self.law().state_scales(scale)
     }
-    fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> [f64; 2] {
+    fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> SupportReaction {
         match self {
             Support::Fixed(m) | Support::Spring(m) => m.evaluate(u, v, x, dx),
             Support::Oring(m) => m.evaluate(u, v, x, dx),
+            Support::Sfd(m) => m.evaluate(u, v, x, dx),
         }
     }
     fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64 {

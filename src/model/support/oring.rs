@@ -5,7 +5,7 @@
 //! `K(s) = D + Σ r_j/(s + p_j)` is one ring's fitted stiffness and n the number
 //! of rings. Two states per relaxation term per direction.
 
-use super::SupportLaw;
+use super::{SupportLaw, SupportReaction};
 
 /// O-rings between the outer-race cartridge and the housing.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,7 +34,7 @@ impl SupportLaw for OringMount {
         }
     }
     #[inline]
-    fn evaluate(&self, u: [f64; 2], _v: [f64; 2], x: &[f64], dx: &mut [f64]) -> [f64; 2] {
+    fn evaluate(&self, u: [f64; 2], _v: [f64; 2], x: &[f64], dx: &mut [f64]) -> SupportReaction {
         let mut f = [self.direct * u[0], self.direct * u[1]];
         for (j, (p, r)) in self.rates.iter().zip(&self.residues).enumerate() {
             f[0] += r * x[2 * j];
@@ -42,7 +42,7 @@ impl SupportLaw for OringMount {
             dx[2 * j] = -p * x[2 * j] + u[0];
             dx[2 * j + 1] = -p * x[2 * j + 1] + u[1];
         }
-        [-self.n_rings * f[0], -self.n_rings * f[1]]
+        SupportReaction::force([-self.n_rings * f[0], -self.n_rings * f[1]])
     }
     fn potential_energy(&self, u: [f64; 2], _x: &[f64]) -> f64 {
         // The relaxation states dissipate; this is the instantaneous spring energy only.
@@ -70,7 +70,7 @@ mod tests {
         for i in 0..n {
             let t = i as f64 * dt;
             let u = [(omega * t).cos(), 0.0];
-            let f = m.evaluate(u, [0.0, 0.0], &x, &mut dx);
+            let f = m.evaluate(u, [0.0, 0.0], &x, &mut dx).force;
             for s in 0..4 {
                 x[s] += dt * dx[s];
             }

@@ -58,6 +58,9 @@ pub struct ThermalGeometry {
     /// Thermal expansion coefficient ξ, 1/K; Poisson's ratio ν.
     pub expansion: f64,
     pub poisson: f64,
+    /// Resistance of the race's support between the outer race and the
+    /// housing, K/W, in series with R_e (a squeeze film's eq. 56; 0 for a fit).
+    pub support_resistance: f64,
 }
 
 /// The assembled network.
@@ -118,6 +121,7 @@ impl BearingThermal {
             Resistance { symbol: "R_s", between: "shaft side of the inner race fit (in series with R_i)", formula: "1 / (π k W)", value_k_per_w: r_s },
             Resistance { symbol: "R_i + R_s", between: "shaft – inner race", formula: "R_i + R_s", value_k_per_w: r_i + r_s },
             Resistance { symbol: "R_e", between: "outer race – housing", formula: "ln(r_o/r_e) / (2π k W)", value_k_per_w: r_e },
+            Resistance { symbol: "R_SFD", between: "outer race – housing, through the squeeze film (in series with R_e; 0 without one)", formula: "eq. (56), lands ∥ groove", value_k_per_w: g.support_resistance },
             Resistance { symbol: "R_hr", between: "housing – ambient, radial", formula: "ln(r_h/r_o)/(2π k L_h) + 1/(h_h 2π r_h L_h)", value_k_per_w: r_hr },
             Resistance { symbol: "R_ha", between: "housing – ambient, axial", formula: "L_h/(2π k (r_h² − r_o²)) + 1/(h_h π (r_h² − r_o²))", value_k_per_w: r_ha },
             Resistance { symbol: "R_h", between: "housing – ambient", formula: "R_hr ∥ R_ha", value_k_per_w: r_h },
@@ -127,7 +131,7 @@ impl BearingThermal {
             (Node::Shaft, Node::InnerRace, 1.0 / (r_i + r_s)),
             (Node::InnerRace, Node::Balls, 1.0 / r_2),
             (Node::Balls, Node::OuterRace, 1.0 / r_1),
-            (Node::OuterRace, Node::Housing, 1.0 / r_e),
+            (Node::OuterRace, Node::Housing, 1.0 / (r_e + g.support_resistance)),
         ];
         let mut to_ambient = [0.0; 5];
         to_ambient[Node::Shaft as usize] = 1.0 / r_sa;
@@ -213,6 +217,7 @@ pub(crate) mod tests {
             specific_heat: 460.0,
             expansion: 11.7e-6,
             poisson: 0.3,
+            support_resistance: 0.0,
         }
     }
 
