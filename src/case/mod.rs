@@ -13,6 +13,7 @@ mod overrides;
 mod spec;
 
 pub use build::{BuiltCase, build, build_in};
+pub use damper::FILM_TABLE_POINTS;
 pub use error::CaseError;
 pub use overrides::{Override, apply_overrides};
 pub use spec::*;

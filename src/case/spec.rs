@@ -467,10 +467,10 @@ pub struct SfdSpec {
     /// Film nodes around the circumference; default 48.
     #[serde(default = "default_mesh_circumferential")]
     pub mesh_circumferential: usize,
-    /// Axial elements per land; default 6.
+    /// Axial elements per land; default 12 (docs/validation.md, "Squeeze film").
     #[serde(default = "default_mesh_land")]
     pub mesh_axial_land: usize,
-    /// Axial elements across the groove; default 2.
+    /// Axial elements across the groove; default 4.
     #[serde(default = "default_mesh_groove")]
     pub mesh_axial_groove: usize,
     #[serde(default)]
@@ -526,10 +526,10 @@ fn default_mesh_circumferential() -> usize {
     48
 }
 fn default_mesh_land() -> usize {
-    6
+    12
 }
 fn default_mesh_groove() -> usize {
-    2
+    4
 }
 fn default_oil_conductivity() -> f64 {
     0.13

@@ -85,6 +85,23 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
     }
     let mechanics_ns = if has_heat { rhs_cost(cold, false) } else { rest_ns };
+    // A squeeze-film support: its film force alone (table and reference
+    // solve) at ε = 0.3, and the whole RHS with the squirrel cage alone.
+    let mut film = None;
+    let mut cage_only = case.model.clone();
+    for b in &mut cage_only.bearings {
+        let support = match b {
+            catcher::model::bearing::AuxBearing::Ball(x) => &mut x.support,
+            catcher::model::bearing::AuxBearing::Ring(x) => &mut x.support,
+        };
+        if let catcher::model::support::Support::Sfd(d) = support {
+            if film.is_none() {
+                film = Some(film_cost(d));
+            }
+            *support = catcher::model::support::Support::Spring(d.cage);
+        }
+    }
+    let cage_only_ns = film.map(|_| rhs_cost(cage_only, true));
     // Life bookkeeping per accepted step.
     let mut life_ns = 0.0;
     for (i, b) in case.model.bearings.iter().enumerate() {
@@ -116,6 +133,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "rhs_share_of_wall": s.rhs_evaluations as f64 * rhs_ns * 1e-9 / s.wall_time_s,
         "rhs_split_ns": {"rotor": rotor_ns, "bearing_mechanics": mechanics_ns - rotor_ns, "thermal": rest_ns - mechanics_ns},
         "life_bookkeeping_ns_per_step": life_ns,
+        "squeeze_film": film.map(|(table, reference)| serde_json::json!({
+            "film_force_table_ns": table,
+            "film_force_reference_ns": reference,
+            "rhs_time_cage_only_ns": cage_only_ns,
+        })),
         "status": s.status,
     });
     if a.json {
@@ -140,8 +162,34 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             life_ns,
             100.0 * life_ns * 1e-9 * s.steps as f64 / s.wall_time_s
         );
+        if let (Some((table, reference)), Some(cage)) = (film, cage_only_ns) {
+            println!("squeeze film force        {table:.0} ns from the table, {:.0} µs by the reference FE solve", reference * 1e-3);
+            println!("RHS, squirrel cage alone  {cage:.0} ns (the film adds {:.0} %)", 100.0 * (rhs_ns / cage - 1.0));
+        }
     }
     Ok(())
+}
+
+/// Nanoseconds per film-force evaluation at ε = 0.3, v = 0.1 m/s: the table
+/// and the reference finite-element solve.
+fn film_cost(d: &catcher::model::support::SqueezeFilmDamper) -> (f64, f64) {
+    use catcher::model::squeeze_film::{FilmTable, ReynoldsSolver};
+    use catcher::model::support::FilmSolver;
+    let film = match &d.film {
+        FilmSolver::Table(t) => t.film.clone(),
+        FilmSolver::Reference(r) => r.film.clone(),
+    };
+    let reference = ReynoldsSolver::new(film);
+    let table = FilmTable::new(&reference, catcher::case::FILM_TABLE_POINTS);
+    let (e, v) = ([0.3 * d.clearance * 0.6, -0.3 * d.clearance * 0.8], [0.06, 0.08]);
+    let time = |n: usize, f: &dyn Fn() -> catcher::model::squeeze_film::FilmForce| {
+        let t0 = Instant::now();
+        for _ in 0..n {
+            std::hint::black_box(f());
+        }
+        t0.elapsed().as_secs_f64() / n as f64 * 1e9
+    };
+    (time(100_000, &|| table.force(std::hint::black_box(e), v)), time(200, &|| reference.force(std::hint::black_box(e), v)))
 }
 
 /// `catcher bench --compare`: both integrators on one case in one process.
