@@ -23,8 +23,10 @@ pub const MAX_ECCENTRICITY: f64 = 0.95;
 /// Unit pressure fields at one eccentricity ratio.
 #[derive(Debug, Clone)]
 struct Fields {
-    /// Per node: [p_vr, p_vt], the squeeze pressures of unit radial and tangential velocity.
-    p: Vec<[f64; 2]>,
+    /// Squeeze pressures of unit radial and tangential velocity at the nodes
+    /// that carry pressure (the ambient ends are left out), Pa·s/m.
+    p_r: Vec<f64>,
+    p_t: Vec<f64>,
     /// Full-film integrals: damping `C′` (N·s/m) and added mass `M′` (kg) in the
     /// eccentricity frame, `F′ = −C′ v′`.
     damping: [[f64; 2]; 2],
@@ -35,7 +37,9 @@ struct Fields {
 #[derive(Debug, Clone)]
 pub struct FilmTable {
     pub film: SqueezeFilm,
-    weights: Vec<[f64; 2]>,
+    /// Force weights (y, z) of the nodes in `Fields`, m².
+    weight_y: Vec<f64>,
+    weight_z: Vec<f64>,
     /// Grid step in s = ln(1/(1 − ε)).
     ds: f64,
     fields: Vec<Fields>,
@@ -48,6 +52,7 @@ impl FilmTable {
         let s_max = (1.0 / (1.0 - MAX_ECCENTRICITY)).ln();
         let ds = s_max / (n - 1) as f64;
         let weights = solver.mesh.force_weight.clone();
+        let live: Vec<usize> = (0..weights.len()).filter(|&i| solver.mesh.unknown[i].is_some()).collect();
         let fields = (0..n)
             .map(|k| {
                 let eps = 1.0 - (-(k as f64) * ds).exp();
@@ -59,13 +64,15 @@ impl FilmTable {
                     Drive::Acceleration([0.0, 1.0]),
                 ];
                 let f = solver.pressures(e, &drives);
-                let p = (0..weights.len()).map(|i| [f[0][i], f[1][i]]).collect();
+                let (p_r, p_t) = (live.iter().map(|&i| f[0][i]).collect(), live.iter().map(|&i| f[1][i]).collect());
                 let r = integrate_force(&weights, Cavitation::None, &f[0], [&f[2], &f[3]]);
                 let t = integrate_force(&weights, Cavitation::None, &f[1], [&f[2], &f[3]]);
-                Fields { p, damping: [[-r.damping[0], -t.damping[0]], [-r.damping[1], -t.damping[1]]], added_mass: r.added_mass }
+                Fields { p_r, p_t, damping: [[-r.damping[0], -t.damping[0]], [-r.damping[1], -t.damping[1]]], added_mass: r.added_mass }
             })
             .collect();
-        Self { film, weights, ds, fields }
+        let weight_y = live.iter().map(|&i| weights[i][0]).collect();
+        let weight_z = live.iter().map(|&i| weights[i][1]).collect();
+        Self { film, weight_y, weight_z, ds, fields }
     }
 
     /// Film force at journal displacement `e` (m) and velocity `v` (m/s).
@@ -95,13 +102,21 @@ impl FilmTable {
                     added_mass: [0, 1].map(|i| [0, 1].map(|j| 0.5 * ((1.0 - w) * a.added_mass[i][j] + w * b.added_mass[i][j]))),
                     ..FilmForce::default()
                 };
-                for ((pa, pb), wt) in a.p.iter().zip(&b.p).zip(&self.weights) {
-                    let squeeze = (1.0 - w) * (v_local[0] * pa[0] + v_local[1] * pa[1]) + w * (v_local[0] * pb[0] + v_local[1] * pb[1]);
-                    if squeeze > 0.0 {
-                        f.damping[0] -= squeeze * wt[0];
-                        f.damping[1] -= squeeze * wt[1];
-                    }
+                // Interpolated squeeze pressure per node, cut at ambient; written
+                // branch-free over plain slices so the loop vectorises.
+                let (ar, at) = ((1.0 - w) * v_local[0], (1.0 - w) * v_local[1]);
+                let (br, bt) = (w * v_local[0], w * v_local[1]);
+                // Four partial sums: a float sum in one chain does not vectorise.
+                let (mut fy, mut fz) = ([0.0; 4], [0.0; 4]);
+                let n = self.weight_y.len();
+                let (pa_r, pa_t, pb_r, pb_t) = (&a.p_r[..n], &a.p_t[..n], &b.p_r[..n], &b.p_t[..n]);
+                let (wy, wz) = (&self.weight_y[..n], &self.weight_z[..n]);
+                for i in 0..n {
+                    let squeeze = (ar * pa_r[i] + at * pa_t[i] + br * pb_r[i] + bt * pb_t[i]).max(0.0);
+                    fy[i % 4] -= squeeze * wy[i];
+                    fz[i % 4] -= squeeze * wz[i];
                 }
+                f.damping = [(fy[0] + fy[1]) + (fy[2] + fy[3]), (fz[0] + fz[1]) + (fz[2] + fz[3])];
                 f
             }
         };
