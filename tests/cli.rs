@@ -168,6 +168,15 @@ fn thermal_network_prints_every_resistance_and_capacity_with_its_formula() {
     // The balls' capacity is n m_b c_p: 10 × 0.0284 kg × 460 J/(kg·K).
     let balls = b["capacities"].as_array().unwrap().iter().find(|c| c["node"] == "balls").unwrap();
     assert!((balls["capacity_j_per_k"].as_f64().unwrap() / (10.0 * 7850.0 * std::f64::consts::PI / 6.0 * 0.01905_f64.powi(3) * 460.0) - 1.0).abs() < 1e-9);
+    assert!(!symbols.contains(&"R_SFD"));
+    // A squeeze-film damper adds its film, eq. (56), lands and groove side by
+    // side (Table 5: two 25.4 mm lands at 0.254 mm, a 12.7 mm groove at 5.08 mm, oil 0.13 W/(m·K)).
+    let out = catcher().args(["thermal-network", "studies/cases/ball-sfd-mu035.toml", "--json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r_sfd = v["bearings"][0]["resistances"].as_array().unwrap().iter().find(|r| r["symbol"] == "R_SFD").unwrap()["value_k_per_w"].as_f64().unwrap();
+    let g = |l: f64, c: f64| 2.0 * std::f64::consts::PI * 0.13 * l / ((0.0635 + c) / 0.0635f64).ln();
+    let expected = 1.0 / (g(0.0508, 0.254e-3) + g(0.0127, 5.08e-3));
+    assert!((r_sfd / expected - 1.0).abs() < 1e-9, "{r_sfd} vs {expected}");
     // A ring-AB case has no network: a clear error, exit status 2.
     let out = catcher().args(["thermal-network", "studies/cases/ring-fixed-mu035.toml"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));

@@ -186,6 +186,25 @@ impl ReynoldsSolver {
     }
 }
 
+impl ReynoldsSolver {
+    /// `∂F_damping/∂v` at displacement `e` and velocity `v`, N·s/m, with the
+    /// cavitated region of `v` held fixed.
+    pub fn damping_matrix(&self, e: [f64; 2], v: [f64; 2]) -> [[f64; 2]; 2] {
+        let p = self.pressures(e, &[Drive::Velocity(v), Drive::Velocity([1.0, 0.0]), Drive::Velocity([0.0, 1.0])]);
+        let mut d = [[0.0; 2]; 2];
+        for (i, w) in self.mesh.force_weight.iter().enumerate() {
+            if self.film.cavitation == Cavitation::Gumbel && p[0][i] < 0.0 {
+                continue;
+            }
+            for k in 0..2 {
+                d[0][k] -= p[1 + k][i] * w[0];
+                d[1][k] -= p[1 + k][i] * w[1];
+            }
+        }
+        d
+    }
+}
+
 /// `F = −Σ p_i w_i`: the squeeze force over the nodes where the film holds,
 /// the added mass from the two unit-acceleration pressures.
 ///

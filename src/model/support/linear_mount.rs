@@ -21,4 +21,5 @@ impl SupportLaw for LinearMount {
     fn potential_energy(&self, u: [f64; 2], _x: &[f64]) -> f64 {
         0.5 * self.stiffness * (u[0] * u[0] + u[1] * u[1])
     }
+
 }

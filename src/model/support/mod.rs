@@ -54,6 +54,41 @@ pub trait SupportLaw {
     fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> SupportReaction;
     /// Energy stored in the support, J (for conservation checks).
     fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64;
+    /// `∂F/∂v` of the housing's force on the race, N·s/m, for supports whose
+    /// damping can be stiff on the race's small mass (a squeeze film: 5e6
+    /// N·s/m on a 0.6 kg race without fluid inertia); `None` where it is not
+    /// (a housing or cage dashpot of 1e3–1e5 N·s/m limits no step).
+    fn damping_jacobian(&self, _u: [f64; 2], _v: [f64; 2], _x: &[f64]) -> Option<[[f64; 2]; 2]> {
+        None
+    }
+}
+
+/// The support's stiff damping as rank-one terms on the race's velocity
+/// states `velocity = [v_y, v_z]` (one term per force component), for a race
+/// of mass `race_mass` carrying the support's added mass: the rates per
+/// newton are the columns of `(m I + M_a)⁻¹` (eq. 55).
+pub fn damping_stiff_terms(
+    support: &Support,
+    u: [f64; 2],
+    v: [f64; 2],
+    x: &[f64],
+    race_mass: f64,
+    velocity: [usize; 2],
+    out: &mut Vec<crate::model::component::StiffTerm>,
+) {
+    let Some(d) = support.damping_jacobian(u, v, x) else { return };
+    let mut scratch = vec![0.0; support.n_states()];
+    let reaction = support.evaluate(u, v, x, &mut scratch);
+    for k in 0..2 {
+        let mut unit = [0.0; 2];
+        unit[k] = 1.0;
+        let per_newton = reaction.acceleration(race_mass, unit);
+        out.push(crate::model::component::StiffTerm {
+            d_states: [(velocity[0], d[k][0]), (velocity[1], d[k][1]), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
+            rates: [(velocity[0], per_newton[0]), (velocity[1], per_newton[1]), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
+            ..Default::default()
+        });
+    }
 }
 
 /// The supports catcher knows, dispatched statically.
@@ -106,5 +141,8 @@ impl SupportLaw for Support {
     }
     fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64 {
         self.law().potential_energy(u, x)
+    }
+    fn damping_jacobian(&self, u: [f64; 2], v: [f64; 2], x: &[f64]) -> Option<[[f64; 2]; 2]> {
+        self.law().damping_jacobian(u, v, x)
     }
 }

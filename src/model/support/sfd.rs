@@ -29,6 +29,13 @@ impl FilmSolver {
             FilmSolver::Table(t) => t.force(e, v),
         }
     }
+    /// `∂F_damping/∂v` at this instant, N·s/m (the cavitated region held fixed).
+    pub fn damping_matrix(&self, e: [f64; 2], v: [f64; 2]) -> [[f64; 2]; 2] {
+        match self {
+            FilmSolver::Reference(s) => s.damping_matrix(e, v),
+            FilmSolver::Table(t) => t.damping_matrix(e, v),
+        }
+    }
     pub fn name(&self) -> &'static str {
         match self {
             FilmSolver::Reference(_) => "reference",
@@ -74,6 +81,12 @@ impl SupportLaw for SqueezeFilmDamper {
             force[1] -= self.bore_contact_stiffness * delta * u[1] / r;
         }
         SupportReaction { force, added_mass: film.added_mass }
+    }
+    fn damping_jacobian(&self, u: [f64; 2], v: [f64; 2], _x: &[f64]) -> Option<[[f64; 2]; 2]> {
+        let mut d = self.film.damping_matrix(u, v);
+        d[0][0] -= self.cage.damping;
+        d[1][1] -= self.cage.damping;
+        Some(d)
     }
     fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64 {
         let delta = self.bore_penetration(u).max(0.0);

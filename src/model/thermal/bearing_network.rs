@@ -111,7 +111,7 @@ impl BearingThermal {
         let r_ha = lh / (2.0 * PI * k * (rh * rh - ro * ro)) + 1.0 / (hh * PI * (rh * rh - ro * ro));
         let r_h = parallel(r_hr, r_ha);
         let r_sa = g.shaft_length / (k * PI * rs * rs) + 1.0 / (g.h_shaft * PI * rs * rs);
-        let resistances = vec![
+        let mut resistances = vec![
             Resistance { symbol: "R_Li", between: "inner race – balls, through the lubricant", formula: "r_b / (k_l (2π r_i W − π n r_b²))", value_k_per_w: r_li },
             Resistance { symbol: "R_Le", between: "balls – outer race, through the lubricant", formula: "r_b / (k_l (2π r_e W − π n r_b²))", value_k_per_w: r_le },
             Resistance { symbol: "R_b", between: "through the balls (corrected: r_b², not r_b)", formula: "r_b / (n k π r_b²)", value_k_per_w: r_b },
@@ -121,12 +121,19 @@ impl BearingThermal {
             Resistance { symbol: "R_s", between: "shaft side of the inner race fit (in series with R_i)", formula: "1 / (π k W)", value_k_per_w: r_s },
             Resistance { symbol: "R_i + R_s", between: "shaft – inner race", formula: "R_i + R_s", value_k_per_w: r_i + r_s },
             Resistance { symbol: "R_e", between: "outer race – housing", formula: "ln(r_o/r_e) / (2π k W)", value_k_per_w: r_e },
-            Resistance { symbol: "R_SFD", between: "outer race – housing, through the squeeze film (in series with R_e; 0 without one)", formula: "eq. (56), lands ∥ groove", value_k_per_w: g.support_resistance },
             Resistance { symbol: "R_hr", between: "housing – ambient, radial", formula: "ln(r_h/r_o)/(2π k L_h) + 1/(h_h 2π r_h L_h)", value_k_per_w: r_hr },
             Resistance { symbol: "R_ha", between: "housing – ambient, axial", formula: "L_h/(2π k (r_h² − r_o²)) + 1/(h_h π (r_h² − r_o²))", value_k_per_w: r_ha },
             Resistance { symbol: "R_h", between: "housing – ambient", formula: "R_hr ∥ R_ha", value_k_per_w: r_h },
             Resistance { symbol: "R_sa", between: "shaft – ambient", formula: "L_s/(k π r_s²) + 1/(h_s π r_s²)", value_k_per_w: r_sa },
         ];
+        if g.support_resistance > 0.0 {
+            resistances.push(Resistance {
+                symbol: "R_SFD",
+                between: "outer race – housing, through the squeeze film, in series with R_e",
+                formula: "eq. (56) with lands and groove in parallel: 1 / Σ_zones 2π k_oil L_z / ln((r + c_z)/r)",
+                value_k_per_w: g.support_resistance,
+            });
+        }
         let links = vec![
             (Node::Shaft, Node::InnerRace, 1.0 / (r_i + r_s)),
             (Node::InnerRace, Node::Balls, 1.0 / r_2),
