@@ -329,3 +329,45 @@ fn a_migration_error_that_cannot_succeed_fails_at_once_with_its_message() {
     // The race retries wait 10 × 100 ms; an error that cannot succeed must not.
     assert!(waited < Duration::from_millis(900), "waited {waited:?} before failing: {message}");
 }
+
+/// A study's identity includes the content of the files its case reads:
+/// editing an O-ring data set under a finished study is refused like an edited
+/// study, not answered "already done" with results of the old data.
+#[test]
+fn editing_a_data_file_the_case_reads_changes_the_study_identity() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("cases")).unwrap();
+    std::fs::create_dir_all(dir.path().join("data")).unwrap();
+    for s in ["05", "10", "20", "30"] {
+        let name = format!("synthetic-viton70-squeeze{s}.csv");
+        std::fs::copy(format!("data/oring/{name}"), dir.path().join("data").join(&name)).unwrap();
+    }
+    let case = std::fs::read_to_string("studies/cases/ball-oring-mu035.toml").unwrap().replace("../../data/oring/", "../data/");
+    std::fs::write(dir.path().join("cases/oring.toml"), case).unwrap();
+    let study = dir.path().join("study.toml");
+    std::fs::write(
+        &study,
+        "[study]\nname = \"data\"\nbase_case = \"cases/oring.toml\"\nduration_s = 0.002\n\n[[design]]\npath = \"bearing.support.n_rings\"\nvalues = [2.0]\n\n[[objective]]\nmetric = \"peak_contact_force_n\"\nsense = \"minimize\"\n",
+    )
+    .unwrap();
+    let db = dir.path().join("s.db");
+    let run = || catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    let out = run();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run();
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("1 already done"), "{}", String::from_utf8_lossy(&out.stdout));
+    // Edit one data point of one set.
+    let csv = dir.path().join("data/synthetic-viton70-squeeze20.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let last = lines.len() - 1;
+    let mut cells: Vec<String> = lines[last].split(',').map(String::from).collect();
+    let v: f64 = cells[1].trim().parse().unwrap();
+    cells[1] = format!("{}", v * 1.1);
+    lines[last] = cells.join(",");
+    std::fs::write(&csv, lines.join("\n") + "\n").unwrap();
+    let out = run();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("input data") && err.contains("data"), "{err}");
+}

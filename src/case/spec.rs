@@ -135,6 +135,27 @@ impl BearingSpec {
             BearingSpec::Ball(b) => &b.name,
         }
     }
+    pub fn support(&self) -> &SupportSpec {
+        match self {
+            BearingSpec::Ring(r) => &r.support,
+            BearingSpec::Ball(b) => &b.support,
+        }
+    }
+}
+
+impl CaseSpec {
+    /// Files the case reads besides itself (O-ring data sets and fitted
+    /// models), as written: relative to the case file.
+    pub fn input_files(&self) -> Vec<String> {
+        let mut files = Vec::new();
+        for b in &self.bearing {
+            if let SupportSpec::Oring { data, model, .. } = b.support() {
+                files.extend(data.iter().cloned());
+                files.extend(model.iter().cloned());
+            }
+        }
+        files
+    }
 }
 
 /// Ball-by-ball bearing (section 2.1). Masses, inertia and Hertz constants are

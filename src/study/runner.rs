@@ -38,6 +38,9 @@ pub struct LoadedStudy {
     pub base_case_path: PathBuf,
     pub base_case_text: String,
     pub plan: Plan,
+    /// Every file a run's case reads (O-ring data, fitted models), with the
+    /// sha256 of its content: part of the study's identity ([`Self::hash`]).
+    pub inputs: Vec<(PathBuf, String)>,
 }
 
 impl LoadedStudy {
@@ -50,7 +53,8 @@ impl LoadedStudy {
             message: format!("{e} (study.base_case is relative to the study file)"),
         })?;
         let plan = plan(&spec)?;
-        let study = Self { spec, spec_text, base_case_path, base_case_text, plan };
+        let mut study = Self { spec, spec_text, base_case_path, base_case_text, plan, inputs: Vec::new() };
+        study.inputs = study.read_inputs()?;
         // Fail early on a path that does not exist in the case or a value it rejects.
         if let (Some(d), Some(s)) = (study.plan.designs.first(), study.plan.samples.first()) {
             let case = study.build_case(&RunTask { id: 0, design_index: 0, sample_index: 0, design: d.clone(), sample: s.clone() })?;
@@ -89,8 +93,37 @@ impl LoadedStudy {
         Ok(())
     }
 
-    /// sha256 of the study text, the base case text and catcher's
-    /// [`PHYSICS_REVISION`]: results of another model revision never mix in.
+    /// The files the runs' cases read and the sha256 of each one's content.
+    /// Design variables are numbers, so only the study's `set` and the
+    /// baselines' can change which files a case names: the first design and
+    /// every baseline cover all of them.
+    fn read_inputs(&self) -> Result<Vec<(PathBuf, String)>, StudyError> {
+        let dir = self.base_case_path.parent().unwrap_or(Path::new("."));
+        let (Some(d), Some(s)) = (self.plan.designs.first(), self.plan.samples.first()) else { return Ok(Vec::new()) };
+        let n = self.plan.designs.len();
+        let mut tasks = vec![d.clone()];
+        tasks.extend(self.plan.designs[n - self.spec.baseline.len().min(n)..].iter().cloned());
+        let mut files = Vec::new();
+        for design in tasks {
+            let task = RunTask { id: 0, design_index: 0, sample_index: 0, design, sample: s.clone() };
+            let spec = parse(&self.base_case_text, &self.overrides(&task)?, &self.base_case_path.display().to_string())?;
+            files.extend(spec.input_files().into_iter().map(|f| dir.join(f)));
+        }
+        files.sort();
+        files.dedup();
+        files
+            .into_iter()
+            .map(|f| {
+                let bytes = std::fs::read(&f).map_err(|e| StudyError::Io { path: f.display().to_string(), message: format!("{e} (a file the study's case reads)") })?;
+                let digest: String = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
+                Ok((f, digest))
+            })
+            .collect()
+    }
+
+    /// sha256 of the study text, the base case text, the content of every
+    /// file the cases read and catcher's [`PHYSICS_REVISION`]: results of
+    /// another model revision or of other input data never mix in.
     pub fn hash(&self) -> String {
         let mut h = Sha256::new();
         h.update(PHYSICS_REVISION.as_bytes());
@@ -98,6 +131,13 @@ impl LoadedStudy {
         h.update(self.spec_text.as_bytes());
         h.update([0]);
         h.update(self.base_case_text.as_bytes());
+        for (path, digest) in &self.inputs {
+            let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            h.update([0]);
+            h.update(name.as_bytes());
+            h.update([0]);
+            h.update(digest.as_bytes());
+        }
         h.finalize().iter().map(|b| format!("{b:02x}")).collect()
     }
 

@@ -177,7 +177,7 @@ impl Store {
                     return Err(StudyError::invalid(
                         "study.name",
                         format!(
-                            "a study named '{name}' with a different spec, base case, optimizer settings or physics revision is already in {}; \
+                            "a study named '{name}' with a different spec, base case, input data, optimizer settings or physics revision is already in {}; \
                              rename the study or delete it with `catcher study delete {name}`",
                             self.path.display()
                         ),
