@@ -189,3 +189,41 @@ fn bad_optimiser_input_is_named() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("catcher study optimize"));
 }
+
+/// Without an explicit batch the optimiser takes it from the cores; the batch
+/// it resolved is stored, so a resume with another `--jobs` (another machine)
+/// continues the same study instead of being refused. A resume that adds runs
+/// clears `finished_at` until they are done.
+#[test]
+fn a_resume_with_other_jobs_keeps_the_stored_batch_and_reopens_the_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(write_study(dir.path()))
+        .unwrap()
+        .replace("batch = 1\n", "")
+        .replace("duration_s = 0.3", "duration_s = 0.02")
+        .replace("budget = 12", "budget = 4");
+    let study = dir.path().join("nobatch.toml");
+    std::fs::write(&study, text).unwrap();
+    let db = dir.path().join("s.db");
+    let optimize = |jobs: &str, budget: &str| {
+        catcher().args(["study", "optimize", "--quiet", "--jobs", jobs, "--budget", budget]).arg(&study).arg("--db").arg(&db).arg("--out").arg(dir.path().join("o")).output().unwrap()
+    };
+    let out = optimize("1", "4");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let finished = || blocking(async { Store::open_existing(&db).await.unwrap().study("kill").await.unwrap().finished_at });
+    assert!(finished().is_some());
+    let out = optimize("2", "6");
+    assert!(out.status.success(), "resume with --jobs 2 refused: {}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("batch 1") && text.contains("4 from the store"), "{text}");
+    assert_eq!(stored(&db, "kill").len(), 6);
+    // Appending designs reopens the study.
+    blocking(async {
+        let store = Store::open(&db).await.unwrap();
+        let s = store.study("kill").await.unwrap();
+        assert!(s.finished_at.is_some());
+        let runs = store.runs(s.id).await.unwrap();
+        store.append_designs(s.id, 6, &[runs[0].design.clone()], &[runs[0].sample.clone()]).await.unwrap();
+        assert!(store.study("kill").await.unwrap().finished_at.is_none(), "finished_at kept while runs were added");
+    });
+}

@@ -264,7 +264,18 @@ pub fn resolve(study: &LoadedStudy, options: &OptimizeOptions) -> Result<(Method
     }
     let cores = if options.jobs == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { options.jobs };
     let samples = study.plan.samples.len().max(1);
-    let batch = options.batch.or(spec.batch).unwrap_or(cores.div_ceil(samples).max(1));
+    // Without an explicit batch, a stored optimisation keeps the batch it
+    // resolved when it started (its sequence of points depends on it);
+    // a new one takes it from the cores.
+    let stored = match options.batch.or(spec.batch) {
+        Some(_) => None,
+        None if options.db.exists() => super::store::blocking(async {
+            let store = Store::open(&options.db).await?;
+            store.optimizer_batch(&study.spec.study.name).await
+        })?,
+        None => None,
+    };
+    let batch = options.batch.or(spec.batch).or(stored).unwrap_or(cores.div_ceil(samples).max(1));
     if batch == 0 {
         return Err(StudyError::invalid("--batch", "must be ≥ 1"));
     }
@@ -331,6 +342,7 @@ pub fn optimize_study(
         let id = store
             .register(&spec.study.name, &study.spec_text, &optimised_hash(study, method, &resolved), &study.base_case_text, &empty)
             .await?;
+        store.set_optimizer_batch(id, resolved.batch).await?;
         let mut stored: Vec<(i64, Assignment)> = store.runs(id).await?.into_iter().map(|r| (r.design_index, r.design)).collect();
         stored.dedup_by_key(|(d, _)| *d);
         Ok::<_, StudyError>((store, id, stored.into_iter().map(|(_, a)| a).collect::<Vec<_>>()))

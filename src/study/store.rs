@@ -216,7 +216,28 @@ impl Store {
         let err = self.err();
         let mut tx = self.pool.begin().await.map_err(&err)?;
         insert_designs(&mut tx, study_id, first_index, designs, samples, "INSERT").await.map_err(&err)?;
+        // A resumed optimisation that adds runs is no longer finished.
+        sqlx::query("UPDATE studies SET finished_at = NULL WHERE id = ?").bind(study_id).execute(&mut *tx).await.map_err(&err)?;
         tx.commit().await.map_err(&err)?;
+        Ok(())
+    }
+
+    /// The batch size a stored optimisation resolved, if the study exists and has one.
+    pub async fn optimizer_batch(&self, name: &str) -> Result<Option<usize>, StudyError> {
+        let err = self.err();
+        let row = sqlx::query("SELECT optimizer_batch FROM studies WHERE name = ?").bind(name).fetch_optional(&self.pool).await.map_err(&err)?;
+        Ok(row.and_then(|r| r.get::<Option<i64>, _>("optimizer_batch")).map(|b| b as usize))
+    }
+
+    /// Stores the batch size an optimisation resolved.
+    pub async fn set_optimizer_batch(&self, study_id: i64, batch: usize) -> Result<(), StudyError> {
+        let err = self.err();
+        sqlx::query("UPDATE studies SET optimizer_batch = ? WHERE id = ?")
+            .bind(batch as i64)
+            .bind(study_id)
+            .execute(&self.pool)
+            .await
+            .map_err(&err)?;
         Ok(())
     }
 
