@@ -371,3 +371,34 @@ fn editing_a_data_file_the_case_reads_changes_the_study_identity() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("input data") && err.contains("data"), "{err}");
 }
+
+/// A drop that diverges is a failed run with its reason, in the store and in
+/// `study show`, with no metrics stored; the study goes on and completes.
+#[test]
+fn a_diverging_drop_is_a_failed_run_with_its_reason_and_the_study_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = std::fs::canonicalize("studies/cases/ring-soft-mu035.toml").unwrap();
+    let study = dir.path().join("div.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "[study]\nname = \"div\"\nbase_case = \"{}\"\nduration_s = 0.01\n\n[[design]]\npath = \"bearing.support.stiffness_n_per_m\"\nvalues = [5e8, 1e300, 1e9]\n\n[[objective]]\nmetric = \"peak_contact_force_n\"\nsense = \"minimize\"\n",
+            case.display()
+        ),
+    )
+    .unwrap();
+    let db = dir.path().join("s.db");
+    let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("(1 failed)") && text.contains("failed run (design 1, sample 0)") && text.contains("diverged"), "{text}");
+    let out = catcher().args(["study", "show", "div", "--db"]).arg(&db).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("2 done, 1 failed") && text.contains("failed run (design 1, sample 0)") && text.contains("diverged"), "{text}");
+    let rows = runs(&db, "div");
+    let failed: Vec<_> = rows.iter().filter(|r| r.status == "failed").collect();
+    assert_eq!(failed.len(), 1);
+    assert!(failed[0].error.as_deref().unwrap().contains("diverged"));
+    assert!(failed[0].metrics.get(catcher::study::metrics::Metric::PeakContactForceN).is_none(), "a diverged drop stores no metrics");
+    assert_eq!(rows.iter().filter(|r| r.status == "done").count(), 2);
+}

@@ -181,10 +181,7 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
                     println!("  Pareto front ({} vs {}): {} designs", goals[0].metric.column(), goals[1].metric.column(), entries.iter().filter(|e| e.on_front).count());
                 }
             }
-            let failures: Vec<&RunRow> = l.runs.iter().filter(|r| r.status == "failed").collect();
-            for r in failures.iter().take(5) {
-                println!("  failed run (design {}, sample {}): {}", r.design_index, r.sample_index, r.error.as_deref().unwrap_or("?"));
-            }
+            print_failures(&l.runs, 5);
             if !report.complete {
                 anyhow::bail!("study {} is not complete; rerun to resume", report.study);
             }
@@ -234,6 +231,7 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
             let feasible = l.designs.iter().filter(|d| d.feasible).count();
             println!("  designs: {} ({} feasible), robust aggregate: {:?}", l.designs.len(), feasible, l.spec.aggregate.robust);
             print_designs(&l, top);
+            print_failures(&l.runs, top);
             let _ = &l.senses;
             Ok(())
         }
@@ -392,4 +390,16 @@ pub fn map(a: MapArgs) -> anyhow::Result<()> {
         println!("  wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The first `n` failed runs with their reasons (a diverged drop, a case that
+/// did not build), and how many more there are.
+fn print_failures(runs: &[RunRow], n: usize) {
+    let failures: Vec<&RunRow> = runs.iter().filter(|r| r.status == "failed").collect();
+    for r in failures.iter().take(n) {
+        println!("  failed run (design {}, sample {}): {}", r.design_index, r.sample_index, r.error.as_deref().unwrap_or("?"));
+    }
+    if failures.len() > n {
+        println!("  … and {} more failed runs (`catcher study show NAME --json` lists all)", failures.len() - n);
+    }
 }

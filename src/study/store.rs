@@ -271,7 +271,10 @@ impl Store {
                     .map_err(&err)?;
                 }
                 RunEvent::Finished { id, outcome } => {
-                    let s = outcome.summary.as_ref();
+                    // A failed run (a diverged drop) keeps its summary for
+                    // inspection but no metrics: a diverged drop's numbers are not results.
+                    let s = outcome.summary.as_ref().filter(|_| outcome.error.is_none());
+                    let summary_json = outcome.summary.as_ref().map(|s| serde_json::to_string(s).unwrap_or_default());
                     let status = if outcome.error.is_some() { "failed" } else { "done" };
                     let m = |metric: Metric| s.and_then(|s| metric.of(s));
                     sqlx::query(
@@ -299,7 +302,7 @@ impl Store {
                     .bind(s.map(|s| s.steps as i64))
                     .bind(s.map(|s| s.rhs_evaluations as i64))
                     .bind(outcome.wall_time_s)
-                    .bind(s.map(|s| serde_json::to_string(s).unwrap_or_default()))
+                    .bind(summary_json)
                     .bind(m(Metric::LifeDropsCalibrated))
                     .bind(m(Metric::WhirlMeanContactForceN))
                     .bind(id)
