@@ -402,3 +402,67 @@ fn a_diverging_drop_is_a_failed_run_with_its_reason_and_the_study_goes_on() {
     assert!(failed[0].metrics.get(catcher::study::metrics::Metric::PeakContactForceN).is_none(), "a diverged drop stores no metrics");
     assert_eq!(rows.iter().filter(|r| r.status == "done").count(), 2);
 }
+
+fn simulated_now(stdout: &[u8]) -> usize {
+    let text = String::from_utf8_lossy(stdout);
+    let at = text.find(" simulated now").unwrap_or_else(|| panic!("no count in: {text}"));
+    text[..at].rsplit(' ').next().unwrap().parse().unwrap()
+}
+
+/// Two processes on one study split its runs: every run is simulated once,
+/// by one of them, and the study completes.
+#[test]
+fn two_processes_on_one_study_split_the_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write_study(dir.path(), "pair", 8, 0.05);
+    let db = dir.path().join("s.db");
+    let spawn = || {
+        catcher()
+            .args(["study", "run", "--quiet", "--jobs", "1"])
+            .arg(&study)
+            .arg("--db")
+            .arg(&db)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(), spawn());
+    let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
+    let (na, nb) = (simulated_now(&a.stdout), simulated_now(&b.stdout));
+    eprintln!("process a simulated {na}, process b {nb}");
+    assert_eq!(na + nb, 16, "each of the 16 runs once: a {na}, b {nb}");
+    assert!(runs(&db, "pair").iter().all(|r| r.status == "done"));
+}
+
+/// A run claimed by a process on another host is left alone while its lease
+/// lasts (and reported), and taken over once the lease ran out.
+#[test]
+fn a_run_held_by_another_host_is_reclaimed_after_its_lease() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write_study(dir.path(), "lease", 2, 0.02);
+    let db = dir.path().join("s.db");
+    let run = || catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    assert!(run().status.success());
+    let set = |sql: &str| {
+        blocking(async {
+            let options = sqlx::sqlite::SqliteConnectOptions::new().filename(&db);
+            let pool = sqlx::SqlitePool::connect_with(options).await.unwrap();
+            sqlx::query(sql).execute(&pool).await.unwrap();
+            pool.close().await;
+        })
+    };
+    let future = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_secs_f64() + 3600.0;
+    set(&format!("UPDATE runs SET status = 'running', owner = 'elsewhere:12345:1', lease_until = {future} WHERE design_index = 0 AND sample_index = 0"));
+    let out = run();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("0 simulated now") && text.contains("1 runs are being simulated by another process (elsewhere:12345:1)"), "{text}");
+    set("UPDATE runs SET lease_until = 0 WHERE owner = 'elsewhere:12345:1'");
+    let out = run();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("1 simulated now"), "{text}");
+    assert!(runs(&db, "lease").iter().all(|r| r.status == "done"));
+}

@@ -227,3 +227,23 @@ fn a_resume_with_other_jobs_keeps_the_stored_batch_and_reopens_the_study() {
         assert!(store.study("kill").await.unwrap().finished_at.is_none(), "finished_at kept while runs were added");
     });
 }
+
+/// A second optimiser that stores the same design index as another process
+/// is refused with a message saying what happened, not a raw UNIQUE error.
+#[test]
+fn a_second_optimiser_on_one_study_gets_a_clear_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(write_study(dir.path())).unwrap().replace("duration_s = 0.3", "duration_s = 0.02").replace("budget = 12", "budget = 2");
+    let study = dir.path().join("two.toml");
+    std::fs::write(&study, text).unwrap();
+    let db = dir.path().join("s.db");
+    let out = catcher().args(["study", "optimize", "--quiet"]).arg(&study).arg("--db").arg(&db).arg("--out").arg(dir.path().join("o")).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    blocking(async {
+        let store = Store::open(&db).await.unwrap();
+        let s = store.study("kill").await.unwrap();
+        let runs = store.runs(s.id).await.unwrap();
+        let e = store.append_designs(s.id, 0, &[runs[0].design.clone()], &[runs[0].sample.clone()]).await.unwrap_err().to_string();
+        assert!(e.contains("another process") && e.contains("cannot run at once") && !e.contains("UNIQUE"), "{e}");
+    });
+}

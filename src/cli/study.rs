@@ -182,6 +182,14 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
                 }
             }
             print_failures(&l.runs, 5);
+            if !report.complete && report.held_elsewhere > 0 {
+                println!(
+                    "  {} runs are being simulated by another process ({}); its results land in the same database",
+                    report.held_elsewhere,
+                    report.other_owner.as_deref().unwrap_or("?")
+                );
+                return Ok(());
+            }
             if !report.complete {
                 anyhow::bail!("study {} is not complete; rerun to resume", report.study);
             }

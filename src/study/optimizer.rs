@@ -211,7 +211,7 @@ impl StudyProblem<'_, '_> {
                     f(OptimizeEvent::Runs(done, todo));
                 }
             };
-            let (finished, _) = if tasks.is_empty() { (0, 0) } else { execute(&self.store, self.study, tasks, self.jobs, &progress).await? };
+            let (finished, _) = if tasks.is_empty() { (0, 0) } else { execute(&self.store, self.study, tasks, self.jobs, &progress, None).await? };
             let runs: Vec<_> = self.store.runs(self.study_id).await?.into_iter().filter(|r| range.contains(&r.design_index)).collect();
             Ok::<_, StudyError>((runs, finished, pending_designs))
         })?;

@@ -19,7 +19,7 @@ use tokio::sync::mpsc;
 use super::error::StudyError;
 use super::expand::{Plan, plan};
 use super::spec::{BASELINE_KEY, StudySpec};
-use super::store::{RunEvent, RunOutcome, RunTask, Store};
+use super::store::{Owner, RunEvent, RunOutcome, RunTask, Store};
 use crate::case::{Override, build_in, parse};
 use crate::sim::{DropStatus, history_table, simulate_drop};
 
@@ -222,6 +222,10 @@ pub struct RunReport {
     pub failed: usize,
     pub wall_time_s: f64,
     pub complete: bool,
+    /// Runs another live process was simulating when this one ran out of work.
+    pub held_elsewhere: i64,
+    /// One of those processes (`host:pid:start`).
+    pub other_owner: Option<String>,
 }
 
 /// Progress callback: (runs finished in this process, runs to do in this process).
@@ -247,11 +251,30 @@ async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress
     let store = Store::open(&options.db).await?;
     let name = &study.spec.study.name;
     let id = store.register(name, &study.spec_text, &study.hash(), &study.base_case_text, &study.plan).await?;
-    let tasks = store.pending(id, options.retry_failed).await?;
+    if options.retry_failed {
+        store.reset_failed(id).await?;
+    }
     let total = study.plan.n_runs();
-    let todo = tasks.len();
-    let (finished, failed) = execute(&store, study, tasks, options.jobs, progress).await?;
+    let todo = store.pending(id, false).await?.len();
+    // Claim a few runs per worker at a time, so processes on one study (on
+    // one machine or a shared disk) split the work; renew their leases while
+    // simulating (execute's writer); a dead process's runs are reclaimed.
+    let owner = Owner::this_process();
+    let workers = if options.jobs == 0 { rayon::current_num_threads() } else { options.jobs };
+    let (mut finished, mut failed) = (0, 0);
+    progress(0, todo);
+    loop {
+        let tasks = store.claim(id, &owner, false, 2 * workers, LEASE_S).await?;
+        if tasks.is_empty() {
+            break;
+        }
+        let offset = finished;
+        let (f, e) = execute(&store, study, tasks, options.jobs, &|done, _| progress((offset + done).min(todo), todo), Some(&owner)).await?;
+        finished += f;
+        failed += e;
+    }
     let complete = store.finish_if_complete(id).await?;
+    let (held_elsewhere, other_owner) = store.held_elsewhere(id, &owner).await?;
     Ok(RunReport {
         study: name.clone(),
         total_runs: total,
@@ -260,8 +283,14 @@ async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress
         failed,
         wall_time_s: started.elapsed().as_secs_f64(),
         complete,
+        held_elsewhere,
+        other_owner,
     })
 }
+
+/// How long a claimed run stays claimed without a renewal, s. The writer
+/// renews every quarter of it while its process simulates.
+pub const LEASE_S: f64 = 60.0;
 
 /// Simulates `tasks` on `jobs` rayon workers (0: all cores) while one writer
 /// commits their results in batches. Returns (runs finished, runs failed).
@@ -271,6 +300,7 @@ pub(crate) async fn execute(
     tasks: Vec<RunTask>,
     jobs: usize,
     progress: Progress<'_>,
+    owner: Option<&Owner>,
 ) -> Result<(usize, usize), StudyError> {
     let todo = tasks.len();
     progress(0, todo);
@@ -296,7 +326,14 @@ pub(crate) async fn execute(
     let (mut finished, mut failed) = (0usize, 0usize);
     let mut batch: Vec<RunEvent> = Vec::new();
     let mut oldest: Option<Instant> = None;
+    let mut renewed = Instant::now();
     loop {
+        if let Some(o) = owner {
+            if renewed.elapsed().as_secs_f64() > LEASE_S / 4.0 {
+                store.renew(o, LEASE_S).await?;
+                renewed = Instant::now();
+            }
+        }
         let wait = oldest.map_or(FLUSH_AFTER, |t| FLUSH_AFTER.saturating_sub(t.elapsed()));
         let event = tokio::time::timeout(wait, rx.recv()).await;
         let closed = matches!(event, Ok(None));

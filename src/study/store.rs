@@ -79,6 +79,43 @@ pub struct RunRow {
     pub wall_time_s: Option<f64>,
 }
 
+/// Who simulates a run: `host:pid:start-nanoseconds`, unique per process.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Owner(pub String);
+
+impl Owner {
+    /// This process.
+    pub fn this_process() -> Self {
+        let start = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+        Self(format!("{}:{}:{start}", host_name(), std::process::id()))
+    }
+
+    /// Whether `other` is a process of this host that no longer runs (Linux:
+    /// no `/proc/PID`). Owners on other hosts are judged by their lease only.
+    fn knows_dead(&self, other: &str) -> bool {
+        let mut parts = other.rsplitn(3, ':');
+        let (_, pid, host) = (parts.next(), parts.next(), parts.next());
+        let (Some(pid), Some(host)) = (pid, host) else { return false };
+        if other == self.0 || host != host_name() || !Path::new("/proc/self").exists() {
+            return false;
+        }
+        !Path::new("/proc").join(pid).exists()
+    }
+}
+
+fn host_name() -> String {
+    std::fs::read_to_string("/etc/hostname")
+        .ok()
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_else(|| "localhost".into())
+}
+
+fn unix_now() -> f64 {
+    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
+}
+
 fn db_err(path: &Path) -> impl Fn(sqlx::Error) -> StudyError + '_ {
     move |e| StudyError::Database { path: path.display().to_string(), message: e.to_string() }
 }
@@ -164,41 +201,34 @@ impl Store {
         plan: &Plan,
     ) -> Result<i64, StudyError> {
         let err = self.err();
-        let existing = sqlx::query("SELECT id, spec_hash FROM studies WHERE name = ?")
-            .bind(name)
-            .fetch_optional(&self.pool)
-            .await
-            .map_err(&err)?;
+        // Registration inside the writing transaction: a second process that
+        // registers the same study at the same instant finds the first one's row.
         let mut tx = self.pool.begin().await.map_err(&err)?;
-        let id: i64 = match existing {
-            Some(row) => {
-                let hash: String = row.get("spec_hash");
-                if hash != spec_hash {
-                    return Err(StudyError::invalid(
-                        "study.name",
-                        format!(
-                            "a study named '{name}' with a different spec, base case, input data, optimizer settings or physics revision is already in {}; \
-                             rename the study or delete it with `catcher study delete {name}`",
-                            self.path.display()
-                        ),
-                    ));
-                }
-                row.get("id")
-            }
-            None => sqlx::query(
-                "INSERT INTO studies (name, spec_toml, spec_hash, base_case, code_version, created_at) \
-                 VALUES (?, ?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%SZ', 'now')) RETURNING id",
-            )
-            .bind(name)
-            .bind(spec_toml)
-            .bind(spec_hash)
-            .bind(base_case)
-            .bind(CODE_VERSION)
-            .fetch_one(&mut *tx)
-            .await
-            .map_err(&err)?
-            .get("id"),
-        };
+        sqlx::query(
+            "INSERT INTO studies (name, spec_toml, spec_hash, base_case, code_version, created_at) \
+             VALUES (?, ?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%SZ', 'now')) ON CONFLICT(name) DO NOTHING",
+        )
+        .bind(name)
+        .bind(spec_toml)
+        .bind(spec_hash)
+        .bind(base_case)
+        .bind(CODE_VERSION)
+        .execute(&mut *tx)
+        .await
+        .map_err(&err)?;
+        let row = sqlx::query("SELECT id, spec_hash FROM studies WHERE name = ?").bind(name).fetch_one(&mut *tx).await.map_err(&err)?;
+        let hash: String = row.get("spec_hash");
+        if hash != spec_hash {
+            return Err(StudyError::invalid(
+                "study.name",
+                format!(
+                    "a study named '{name}' with a different spec, base case, input data, optimizer settings or physics revision is already in {}; \
+                     rename the study or delete it with `catcher study delete {name}`",
+                    self.path.display()
+                ),
+            ));
+        }
+        let id: i64 = row.get("id");
         insert_designs(&mut tx, id, 0, &plan.designs, &plan.samples, "INSERT OR IGNORE").await.map_err(&err)?;
         tx.commit().await.map_err(&err)?;
         Ok(id)
@@ -215,7 +245,13 @@ impl Store {
     ) -> Result<(), StudyError> {
         let err = self.err();
         let mut tx = self.pool.begin().await.map_err(&err)?;
-        insert_designs(&mut tx, study_id, first_index, designs, samples, "INSERT").await.map_err(&err)?;
+        insert_designs(&mut tx, study_id, first_index, designs, samples, "INSERT").await.map_err(|e| match &e {
+            sqlx::Error::Database(d) if d.is_unique_violation() => StudyError::Query(format!(
+                "design {first_index} of this study was just stored by another process: two `catcher study optimize` \
+                 of one study cannot run at once (the sequence of points is one); let the other finish, then rerun to continue"
+            )),
+            _ => err(e),
+        })?;
         // A resumed optimisation that adds runs is no longer finished.
         sqlx::query("UPDATE studies SET finished_at = NULL WHERE id = ?").bind(study_id).execute(&mut *tx).await.map_err(&err)?;
         tx.commit().await.map_err(&err)?;
@@ -252,6 +288,86 @@ impl Store {
             .filter(|r| todo(&r.status))
             .map(|r| RunTask { id: r.id, design_index: r.design_index, sample_index: r.sample_index, design: r.design, sample: r.sample })
             .collect())
+    }
+
+    /// Claims up to `limit` runs for `owner` until `lease_s` from now, in one
+    /// statement (two processes never claim the same run): pending runs,
+    /// failed ones when `retry_failed`, and running ones whose owner's lease
+    /// ran out or whose owner is a process of this host that is gone.
+    pub async fn claim(&self, study_id: i64, owner: &Owner, retry_failed: bool, limit: usize, lease_s: f64) -> Result<Vec<RunTask>, StudyError> {
+        let err = self.err();
+        let now = unix_now();
+        let holders: Vec<String> = sqlx::query("SELECT DISTINCT owner FROM runs WHERE study_id = ? AND status = 'running' AND owner IS NOT NULL")
+            .bind(study_id)
+            .fetch_all(&self.pool)
+            .await
+            .map_err(&err)?
+            .into_iter()
+            .map(|r| r.get("owner"))
+            .collect();
+        let dead: Vec<String> = holders.into_iter().filter(|h| owner.knows_dead(h)).collect();
+        let dead_json = serde_json::to_string(&dead).unwrap_or_else(|_| "[]".into());
+        let ids: Vec<i64> = sqlx::query(
+            "UPDATE runs SET status = 'running', owner = ?, lease_until = ?, started_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') \
+             WHERE id IN (SELECT id FROM runs WHERE study_id = ? AND (status = 'pending' OR (? AND status = 'failed') \
+               OR (status = 'running' AND (lease_until IS NULL OR lease_until < ? OR owner IN (SELECT value FROM json_each(?))))) \
+               ORDER BY design_index, sample_index LIMIT ?) RETURNING id",
+        )
+        .bind(&owner.0)
+        .bind(now + lease_s)
+        .bind(study_id)
+        .bind(retry_failed)
+        .bind(now)
+        .bind(&dead_json)
+        .bind(limit as i64)
+        .fetch_all(&self.pool)
+        .await
+        .map_err(&err)?
+        .into_iter()
+        .map(|r| r.get("id"))
+        .collect();
+        Ok(self
+            .runs(study_id)
+            .await?
+            .into_iter()
+            .filter(|r| ids.contains(&r.id))
+            .map(|r| RunTask { id: r.id, design_index: r.design_index, sample_index: r.sample_index, design: r.design, sample: r.sample })
+            .collect())
+    }
+
+    /// Makes failed runs pending again (`--retry-failed`).
+    pub async fn reset_failed(&self, study_id: i64) -> Result<(), StudyError> {
+        sqlx::query("UPDATE runs SET status = 'pending', owner = NULL, lease_until = NULL WHERE study_id = ? AND status = 'failed'")
+            .bind(study_id)
+            .execute(&self.pool)
+            .await
+            .map_err(self.err())?;
+        Ok(())
+    }
+
+    /// Extends the lease of every run `owner` is simulating.
+    pub async fn renew(&self, owner: &Owner, lease_s: f64) -> Result<(), StudyError> {
+        sqlx::query("UPDATE runs SET lease_until = ? WHERE owner = ? AND status = 'running'")
+            .bind(unix_now() + lease_s)
+            .bind(&owner.0)
+            .execute(&self.pool)
+            .await
+            .map_err(self.err())?;
+        Ok(())
+    }
+
+    /// Runs another live process holds: (count, one owner's name).
+    pub async fn held_elsewhere(&self, study_id: i64, owner: &Owner) -> Result<(i64, Option<String>), StudyError> {
+        let row = sqlx::query(
+            "SELECT COUNT(*) AS n, MAX(owner) AS who FROM runs WHERE study_id = ? AND status = 'running' AND owner IS NOT NULL AND owner != ? AND lease_until >= ?",
+        )
+        .bind(study_id)
+        .bind(&owner.0)
+        .bind(unix_now())
+        .fetch_one(&self.pool)
+        .await
+        .map_err(self.err())?;
+        Ok((row.get("n"), row.get("who")))
     }
 
     /// Writes a batch of worker events in one transaction.
@@ -478,7 +594,12 @@ fn is_race(e: &sqlx::migrate::MigrateError) -> bool {
     use sqlx::migrate::MigrateError;
     let transient = |err: &sqlx::Error| {
         let text = err.to_string().to_lowercase();
-        text.contains("locked") || text.contains("busy") || text.contains("unique constraint failed: _sqlx_migrations")
+        // A second process that read the list of applied migrations before the
+        // first one committed re-applies an `ALTER TABLE … ADD COLUMN`.
+        text.contains("locked")
+            || text.contains("busy")
+            || text.contains("unique constraint failed: _sqlx_migrations")
+            || text.contains("duplicate column name")
     };
     match e {
         MigrateError::Execute(err) | MigrateError::ExecuteMigration(err, _) => transient(err),
