@@ -247,3 +247,30 @@ fn a_second_optimiser_on_one_study_gets_a_clear_message() {
         assert!(e.contains("another process") && e.contains("cannot run at once") && !e.contains("UNIQUE"), "{e}");
     });
 }
+
+/// A design whose runs all finished without the objective's value is an error
+/// of the study (the model does not compute it), not an infeasible design the
+/// optimiser silently steps over. (Validation refuses such studies up front;
+/// here the store is made to hold one.)
+#[test]
+fn a_missing_objective_at_run_time_is_an_error_of_the_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(write_study(dir.path())).unwrap().replace("duration_s = 0.3", "duration_s = 0.02").replace("budget = 12", "budget = 4");
+    let study = dir.path().join("null.toml");
+    std::fs::write(&study, text).unwrap();
+    let db = dir.path().join("s.db");
+    let optimize = |budget: &str| {
+        catcher().args(["study", "optimize", "--quiet", "--budget", budget]).arg(&study).arg("--db").arg(&db).arg("--out").arg(dir.path().join("o")).output().unwrap()
+    };
+    assert!(optimize("4").status.success());
+    blocking(async {
+        let options = sqlx::sqlite::SqliteConnectOptions::new().filename(&db);
+        let pool = sqlx::SqlitePool::connect_with(options).await.unwrap();
+        sqlx::query("UPDATE runs SET peak_contact_force_n = NULL WHERE design_index = 1").execute(&pool).await.unwrap();
+        pool.close().await;
+    });
+    let out = optimize("6");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+    assert!(err.contains("peak_contact_force_n") && err.contains("without a value"), "{err}");
+}

@@ -222,6 +222,27 @@ impl StudyProblem<'_, '_> {
         st.simulated_runs += simulated;
         st.stored.extend(new);
         st.next_index += points.len();
+        // A design whose runs all succeeded but lack an objective or constraint
+        // value is the study's error (the model does not compute that metric),
+        // not an infeasible design: it would turn the search into random search.
+        for d in &results {
+            if !d.complete || d.failed_runs > 0 {
+                continue;
+            }
+            let goals = self.transform.goals.iter().map(|g| ("objective", g.metric));
+            let limits = self.transform.limits.iter().map(|l| ("constraint", l.metric));
+            if let Some((kind, m)) = goals.chain(limits).find(|(_, m)| d.metrics.get(*m).is_none()) {
+                return Err(StudyError::invalid(
+                    format!("{kind} '{}'", m.column()),
+                    format!(
+                        "design {} of study '{}' finished every run without a value for it: the case's bearing model does not compute it \
+                         (life_drops needs ball-by-ball ABs, max_temperature_rise_k their thermal network)",
+                        d.design_index,
+                        self.study.spec.study.name
+                    ),
+                ));
+            }
+        }
         Ok(results.iter().map(|d| self.transform.evaluate(d)).collect())
     }
 }
