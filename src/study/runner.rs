@@ -309,11 +309,18 @@ pub(crate) async fn execute(
         .build()
         .map_err(|e| StudyError::Query(format!("cannot start {jobs} worker threads: {e}")))?;
     let (tx, mut rx) = mpsc::unbounded_channel::<RunEvent>();
+    // Set when the writer fails: workers start no new run, and the writer
+    // joins them before it returns the error.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let worker = {
         let study = study.clone();
+        let stop = stop.clone();
         std::thread::spawn(move || {
             pool.install(|| {
                 tasks.par_iter().for_each_with(tx, |tx, task| {
+                    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                        return;
+                    }
                     let _ = tx.send(RunEvent::Started { id: task.id });
                     let outcome = study.simulate(task);
                     let _ = tx.send(RunEvent::Finished { id: task.id, outcome });
@@ -321,6 +328,7 @@ pub(crate) async fn execute(
             });
         })
     };
+    let join = |worker: std::thread::JoinHandle<()>| worker.join().map_err(|_| StudyError::Query("a worker thread panicked".into()));
 
     // The one writer: batch events, commit on size or age.
     let (mut finished, mut failed) = (0usize, 0usize);
@@ -330,7 +338,12 @@ pub(crate) async fn execute(
     loop {
         if let Some(o) = owner {
             if renewed.elapsed().as_secs_f64() > LEASE_S / 4.0 {
-                store.renew(o, LEASE_S).await?;
+                if let Err(e) = store.renew(o, LEASE_S).await {
+                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                    drop(rx);
+                    join(worker)?;
+                    return Err(e);
+                }
                 renewed = Instant::now();
             }
         }
@@ -348,7 +361,12 @@ pub(crate) async fn execute(
         }
         let due = oldest.is_some_and(|t| t.elapsed() >= FLUSH_AFTER);
         if !batch.is_empty() && (batch.len() >= BATCH || due || closed) {
-            store.write(&batch).await?;
+            if let Err(e) = store.write(&batch).await {
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                drop(rx);
+                join(worker)?;
+                return Err(e);
+            }
             batch.clear();
             oldest = None;
         }
@@ -356,7 +374,7 @@ pub(crate) async fn execute(
             break;
         }
     }
-    worker.join().map_err(|_| StudyError::Query("a worker thread panicked".into()))?;
+    join(worker)?;
     Ok((finished, failed))
 }
 
