@@ -131,7 +131,20 @@ impl Store {
             .synchronous(SqliteSynchronous::Normal)
             .busy_timeout(Duration::from_secs(30))
             .foreign_keys(true);
-        SqlitePoolOptions::new().max_connections(1).connect_with(options).await.map_err(&err)
+        // Two processes opening a new file at once race for its first write
+        // (the switch to WAL), which SQLite may answer with "busy" before the
+        // busy timeout is in force: retry for a few seconds.
+        let mut attempt = 0;
+        loop {
+            match SqlitePoolOptions::new().max_connections(1).connect_with(options.clone()).await {
+                Ok(pool) => return Ok(pool),
+                Err(e) if attempt < 50 && is_busy(&e) => {
+                    attempt += 1;
+                    tokio::time::sleep(Duration::from_millis(20 + 10 * attempt)).await;
+                }
+                Err(e) => return Err(err(e)),
+            }
+        }
     }
 
     /// Opens (creating if needed) the database and applies the migrations: the
@@ -203,7 +216,7 @@ impl Store {
         let err = self.err();
         // Registration inside the writing transaction: a second process that
         // registers the same study at the same instant finds the first one's row.
-        let mut tx = self.pool.begin().await.map_err(&err)?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await.map_err(&err)?;
         sqlx::query(
             "INSERT INTO studies (name, spec_toml, spec_hash, base_case, code_version, created_at) \
              VALUES (?, ?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%SZ', 'now')) ON CONFLICT(name) DO NOTHING",
@@ -244,7 +257,7 @@ impl Store {
         samples: &[Assignment],
     ) -> Result<(), StudyError> {
         let err = self.err();
-        let mut tx = self.pool.begin().await.map_err(&err)?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await.map_err(&err)?;
         insert_designs(&mut tx, study_id, first_index, designs, samples, "INSERT").await.map_err(|e| match &e {
             sqlx::Error::Database(d) if d.is_unique_violation() => StudyError::Query(format!(
                 "design {first_index} of this study was just stored by another process: two `catcher study optimize` \
@@ -297,9 +310,12 @@ impl Store {
     pub async fn claim(&self, study_id: i64, owner: &Owner, retry_failed: bool, limit: usize, lease_s: f64) -> Result<Vec<RunTask>, StudyError> {
         let err = self.err();
         let now = unix_now();
+        // One write transaction, the lock taken first: no other process claims
+        // between reading the owners and taking the runs.
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await.map_err(&err)?;
         let holders: Vec<String> = sqlx::query("SELECT DISTINCT owner FROM runs WHERE study_id = ? AND status = 'running' AND owner IS NOT NULL")
             .bind(study_id)
-            .fetch_all(&self.pool)
+            .fetch_all(&mut *tx)
             .await
             .map_err(&err)?
             .into_iter()
@@ -320,12 +336,13 @@ impl Store {
         .bind(now)
         .bind(&dead_json)
         .bind(limit as i64)
-        .fetch_all(&self.pool)
+        .fetch_all(&mut *tx)
         .await
         .map_err(&err)?
         .into_iter()
         .map(|r| r.get("id"))
         .collect();
+        tx.commit().await.map_err(&err)?;
         Ok(self
             .runs(study_id)
             .await?
@@ -373,7 +390,7 @@ impl Store {
     /// Writes a batch of worker events in one transaction.
     pub async fn write(&self, events: &[RunEvent]) -> Result<(), StudyError> {
         let err = self.err();
-        let mut tx = self.pool.begin().await.map_err(&err)?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await.map_err(&err)?;
         for e in events {
             match e {
                 RunEvent::Started { id } => {
@@ -537,7 +554,7 @@ impl Store {
             Some(r) => r.get::<i64, _>("id"),
             None => return Ok(false),
         };
-        let mut tx = self.pool.begin().await.map_err(&err)?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await.map_err(&err)?;
         for table in ["histories WHERE run_id IN (SELECT id FROM runs WHERE study_id = ?)", "runs WHERE study_id = ?", "design_points WHERE study_id = ?", "studies WHERE id = ?"] {
             sqlx::query(&format!("DELETE FROM {table}")).bind(id).execute(&mut *tx).await.map_err(&err)?;
         }
@@ -590,16 +607,23 @@ pub fn blocking<T>(future: impl std::future::Future<Output = T>) -> T {
 }
 
 /// Whether a migration error comes from another process migrating the same file.
+/// SQLite's "database is busy / locked" (codes 5 and 6).
+fn is_busy(e: &sqlx::Error) -> bool {
+    let text = e.to_string().to_lowercase();
+    text.contains("locked") || text.contains("busy")
+}
+
 fn is_race(e: &sqlx::migrate::MigrateError) -> bool {
     use sqlx::migrate::MigrateError;
     let transient = |err: &sqlx::Error| {
         let text = err.to_string().to_lowercase();
         // A second process that read the list of applied migrations before the
-        // first one committed re-applies an `ALTER TABLE … ADD COLUMN`.
+        // first one committed re-applies a `CREATE TABLE` or `ADD COLUMN`.
         text.contains("locked")
             || text.contains("busy")
             || text.contains("unique constraint failed: _sqlx_migrations")
             || text.contains("duplicate column name")
+            || text.contains("already exists")
     };
     match e {
         MigrateError::Execute(err) | MigrateError::ExecuteMigration(err, _) => transient(err),
