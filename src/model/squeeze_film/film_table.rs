@@ -94,16 +94,21 @@ impl FilmTable {
         Self { film, ds, fields }
     }
 
-    /// `∂F_damping/∂v` at displacement `e` and velocity `v`, N·s/m, with the
-    /// cavitated region held fixed (the film force is linear in v within it).
-    pub fn damping_matrix(&self, e: [f64; 2], v: [f64; 2]) -> [[f64; 2]; 2] {
+    /// The eccentricity frame of displacement `e`: its direction (cos, sin),
+    /// `v` in that frame, and the table interval k and weight w of |e|/c.
+    fn locate(&self, e: [f64; 2], v: [f64; 2]) -> (f64, f64, [f64; 2], usize, f64) {
         let norm = (e[0] * e[0] + e[1] * e[1]).sqrt();
         let (c, s) = if norm > 1e-12 * self.film.clearance { (e[0] / norm, e[1] / norm) } else { (1.0, 0.0) };
         let eps = (norm / self.film.clearance).min(MAX_ECCENTRICITY);
-        let v_local = [c * v[0] + s * v[1], -s * v[0] + c * v[1]];
         let x = (1.0 / (1.0 - eps)).ln() / self.ds;
         let k = (x.floor() as usize).min(self.fields.len() - 2);
-        let w = x - k as f64;
+        (c, s, [c * v[0] + s * v[1], -s * v[0] + c * v[1]], k, x - k as f64)
+    }
+
+    /// `∂F_damping/∂v` at displacement `e` and velocity `v`, N·s/m, with the
+    /// cavitated region held fixed (the film force is linear in v within it).
+    pub fn damping_matrix(&self, e: [f64; 2], v: [f64; 2]) -> [[f64; 2]; 2] {
+        let (c, s, v_local, k, w) = self.locate(e, v);
         let (a, b) = (&self.fields[k], &self.fields[k + 1]);
         let mut local = [[0.0; 2]; 2];
         match self.film.cavitation {
@@ -143,13 +148,7 @@ impl FilmTable {
 
     /// Film force at journal displacement `e` (m) and velocity `v` (m/s).
     pub fn force(&self, e: [f64; 2], v: [f64; 2]) -> FilmForce {
-        let norm = (e[0] * e[0] + e[1] * e[1]).sqrt();
-        let (c, s) = if norm > 1e-12 * self.film.clearance { (e[0] / norm, e[1] / norm) } else { (1.0, 0.0) };
-        let eps = (norm / self.film.clearance).min(MAX_ECCENTRICITY);
-        let v_local = [c * v[0] + s * v[1], -s * v[0] + c * v[1]];
-        let x = (1.0 / (1.0 - eps)).ln() / self.ds;
-        let k = (x.floor() as usize).min(self.fields.len() - 2);
-        let w = x - k as f64;
+        let (c, s, v_local, k, w) = self.locate(e, v);
         let (a, b) = (&self.fields[k], &self.fields[k + 1]);
         let local = match self.film.cavitation {
             Cavitation::None => {
