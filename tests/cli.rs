@@ -108,6 +108,34 @@ fn fit_oring_writes_a_stable_passive_model() {
     assert_eq!(bad.status.code(), Some(2));
 }
 
+/// Several data sets and a squeeze ratio: the interpolated model a case would
+/// use, with its error per squeeze ratio printed and stored.
+#[test]
+fn fit_oring_interpolates_data_sets_and_reports_the_error_per_squeeze_ratio() {
+    let dir = tempfile::tempdir().unwrap();
+    let sets: Vec<String> = [5, 10, 20, 30].iter().map(|q| format!("data/oring/synthetic-viton70-squeeze{q:02}.csv")).collect();
+    let out = catcher().arg("fit-oring").args(&sets).args(["--squeeze-ratio-percent", "15", "--out"]).arg(dir.path()).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("leave-one-out") && stdout.contains("expected here"), "{stdout}");
+    let model = dir.path().join("model.json");
+    let m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    let per_set = m["interpolation"]["sets"].as_array().unwrap();
+    assert_eq!(per_set.len(), 4);
+    assert!(per_set.iter().all(|s| s["max_relative_error"].as_f64().unwrap() <= 0.05), "{per_set:?}");
+    assert!(per_set[1]["leave_one_out_max_relative_error"].as_f64().is_some() && per_set[0]["leave_one_out_max_relative_error"].is_null());
+    // The stored model is the one a case interpolating the same data builds.
+    let from_model = oring_mount(&["bearing.support.data=[]".into(), format!("bearing.support.model=\"{}\"", model.display()), "bearing.support.squeeze_ratio_percent=15".into()]).unwrap();
+    let abs: Vec<String> = sets.iter().map(|p| format!("\"{}\"", std::fs::canonicalize(p).unwrap().display())).collect();
+    let from_data = oring_mount(&[format!("bearing.support.data=[{}]", abs.join(",")), "bearing.support.squeeze_ratio_percent=15".into()]).unwrap();
+    assert_eq!(from_model.rates.len(), from_data.rates.len());
+    assert!((from_model.direct / from_data.direct - 1.0).abs() < 1e-9);
+    // Several files without a squeeze ratio: refused with the way out.
+    let bad = catcher().arg("fit-oring").args(&sets).arg("--out").arg(dir.path()).output().unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--squeeze-ratio-percent"));
+}
+
 /// The O-ring mount of the chapter V case built with `sets` overrides.
 fn oring_mount(sets: &[String]) -> Result<catcher::model::support::OringMount, String> {
     let o: Vec<catcher::case::Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
@@ -126,11 +154,13 @@ fn a_fitted_model_json_is_a_support_input_equal_to_its_data() {
     let model = dir.path().join("model.json");
     let from_model = oring_mount(&["bearing.support.data=[]".into(), format!("bearing.support.model=\"{}\"", model.display())]).unwrap();
     let from_data = oring_mount(&[format!("bearing.support.data=[\"{}\"]", csv.display()), "bearing.support.terms=8".into()]).unwrap();
-    assert_eq!(from_model.rates.len(), 8);
+    // An 8-pole grid less the terms negligible in this set, the same both ways.
+    let n = from_data.rates.len();
+    assert!(n <= 8 && n > 1 && from_model.rates.len() == n, "{n} vs {}", from_model.rates.len());
     assert_eq!(from_model.n_rings, 2.0);
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
     assert!(close(from_model.direct, from_data.direct));
-    for j in 0..8 {
+    for j in 0..n {
         assert!(close(from_model.rates[j], from_data.rates[j]) && close(from_model.residues[j], from_data.residues[j]), "term {j}");
     }
 

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use catcher::case::{BuiltCase, Override, load};
 use catcher::model::component::Component;
-use catcher::sim::{DropStatus, DropSystem, Integrator, OdeSystem, Rk4, StepObserver, simulate_drop};
+use catcher::sim::{DropStatus, DropSystem, OdeSystem, Rk4, StepObserver, simulate_drop};
 
 fn case(name: &str, sets: &[&str]) -> BuiltCase {
     let overrides: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();

@@ -35,6 +35,9 @@ pub struct BuiltCase {
     pub model: DropModel,
     pub settings: SolverSettings,
     pub spec: CaseSpec,
+    /// What the user should know about how the inputs were read: ignored
+    /// columns of a data file, the accuracy of an interpolated O-ring model.
+    pub notes: Vec<String>,
 }
 
 fn positive(field: &str, v: f64) -> Result<f64, CaseError> {
@@ -78,6 +81,7 @@ pub fn build(spec: &CaseSpec, default_name: &str) -> Result<BuiltCase, CaseError
 /// As [`build`], with data files relative to `base_dir` (the case file's folder).
 pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path) -> Result<BuiltCase, CaseError> {
     let rotor = build_rotor(&spec.rotor)?;
+    let mut notes = Vec::new();
     let n_nodes = rotor.n_nodes();
     let gravity = non_negative("drop.gravity_m_s2", spec.drop.gravity_m_s2)?;
 
@@ -89,7 +93,7 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
         let r = match b {
             BearingSpec::Ring(r) => r,
             BearingSpec::Ball(ball) => {
-                bearings.push(AuxBearing::Ball(build_ball(ball, i, &rotor, gravity, base_dir)?));
+                bearings.push(AuxBearing::Ball(build_ball(ball, i, &rotor, gravity, base_dir, &mut notes)?));
                 continue;
             }
         };
@@ -104,7 +108,7 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
         let width = positive(&f("width_mm"), r.width_mm)? * MM;
         let friction = build_friction(&r.friction, &f)?;
         let drag = build_drag(r.drag.as_ref(), &f, None)?;
-        let support = build_support(&r.support, &f, base_dir)?;
+        let support = build_support(&r.support, &f, base_dir, &mut notes)?;
         bearings.push(AuxBearing::Ring(RingBearing {
             name: r.name.clone(),
             node: at,
@@ -193,6 +197,7 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
         model: DropModel { rotor, bearings, ambs, imbalances, gravity, drop_speed },
         settings,
         spec: spec.clone(),
+        notes,
     })
 }
 
@@ -221,7 +226,12 @@ fn build_drag(d: Option<&DragSpec>, f: &dyn Fn(&str) -> String, bearing_pitch_mm
     })
 }
 
-fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String, base_dir: &std::path::Path) -> Result<Support, CaseError> {
+fn build_support(
+    s: &SupportSpec,
+    f: &dyn Fn(&str) -> String,
+    base_dir: &std::path::Path,
+    notes: &mut Vec<String>,
+) -> Result<Support, CaseError> {
     Ok(match s {
         SupportSpec::Oring { data, model, squeeze_ratio_percent, n_rings, terms, target_error } => {
             let model = match (data.is_empty(), model) {
@@ -237,8 +247,11 @@ fn build_support(s: &SupportSpec, f: &dyn Fn(&str) -> String, base_dir: &std::pa
                     if terms == &Some(0) {
                         return Err(CaseError::invalid(f("support.terms"), "must be ≥ 1, got 0"));
                     }
-                    crate::fit::model_at_squeeze(&sets, squeeze, *terms, positive(&f("support.target_error"), *target_error)?)
-                        .map_err(|m| CaseError::invalid(f("support.squeeze_ratio_percent"), m))?
+                    notes.extend(sets.iter().flat_map(|s| s.warnings.iter().cloned()));
+                    let at = crate::fit::model_at_squeeze(&sets, squeeze, *terms, positive(&f("support.target_error"), *target_error)?)
+                        .map_err(|m| CaseError::invalid(f("support.squeeze_ratio_percent"), m))?;
+                    notes.push(format!("{}: {}", f("support"), at.summary()));
+                    at.model
                 }
                 (true, Some(path)) => fitted_model(&base_dir.join(path), *squeeze_ratio_percent, &|m| CaseError::invalid(f("support.model"), m))?,
                 _ => {
@@ -334,7 +347,14 @@ fn ball_geometry(b: &BallSpec, f: &dyn Fn(&str) -> String) -> Result<BallGeometr
 
 /// Ball bearing from its geometry (section 2.1): masses, spin inertia and the
 /// Hertz constants of both ball contacts.
-fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &std::path::Path) -> Result<BallBearing, CaseError> {
+fn build_ball(
+    b: &BallSpec,
+    i: usize,
+    rotor: &Rotor,
+    gravity: f64,
+    base_dir: &std::path::Path,
+    notes: &mut Vec<String>,
+) -> Result<BallBearing, CaseError> {
     let f = |name: &str| format!("bearing[{i}] '{}'.{name}", b.name);
     let n_nodes = rotor.n_nodes();
     let at = node(&f("node"), b.node, n_nodes)?;
@@ -479,7 +499,7 @@ fn build_ball(b: &BallSpec, i: usize, rotor: &Rotor, gravity: f64, base_dir: &st
         race_spin_inertia: 0.0,
         outer_race_mass,
         drag: build_drag(b.drag.as_ref(), &f, Some(g.pitch_diameter_mm))?,
-        support: build_support(&b.support, &f, base_dir)?,
+        support: build_support(&b.support, &f, base_dir, notes)?,
         gravity,
         fatigue: {
             let fs = &b.fatigue;

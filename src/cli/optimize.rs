@@ -39,6 +39,9 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let study = LoadedStudy::read(&a.study)?;
+    for n in &study.notes {
+        eprintln!("note: {n}");
+    }
     let name = study.spec.study.name.clone();
     let options = OptimizeOptions { db: a.db.db.clone(), jobs: a.jobs, budget: a.budget, batch: a.batch, seed: a.seed };
     let (_, resolved) = catcher::study::optimizer::resolve(&study, &options)?;

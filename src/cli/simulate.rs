@@ -24,6 +24,9 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let case = a.case.load()?;
+    for n in &case.notes {
+        eprintln!("note: {n}");
+    }
     std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create output directory {}", a.out.display()))?;
     let duration = case.settings.duration;
     let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(1000) };

@@ -145,6 +145,9 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
     match cmd {
         StudyCommand::Run { study, db, jobs, retry_failed, quiet } => {
             let loaded = LoadedStudy::read(&study)?;
+            for n in &loaded.notes {
+                eprintln!("note: {n}");
+            }
             let name = loaded.spec.study.name.clone();
             let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
             bar.set_style(

@@ -18,6 +18,8 @@ pub struct OringPoint {
 pub struct OringData {
     pub metadata: Vec<(String, String)>,
     pub points: Vec<OringPoint>,
+    /// What was read but not used (extra columns), for the user to see.
+    pub warnings: Vec<String>,
 }
 
 impl OringData {
@@ -30,11 +32,17 @@ impl OringData {
         self.meta("squeeze_ratio_percent").and_then(|v| v.parse().ok())
     }
 
-    /// Parses the CSV text; errors name the line.
+    /// Parses the CSV text; errors name the line. A UTF-8 byte-order mark
+    /// (spreadsheet exports) is skipped; columns after the third are ignored
+    /// with a warning.
     pub fn parse(text: &str, origin: &str) -> Result<Self, String> {
+        const EXPECTED: [&str; 3] = ["frequency_hz", "stiffness_n_per_m", "loss_factor"];
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut metadata = Vec::new();
         let mut points = Vec::new();
+        let mut warnings = Vec::new();
         let mut header_seen = false;
+        let mut extra_fields_line = None;
         for (i, line) in text.lines().enumerate() {
             let line = line.trim();
             if line.is_empty() {
@@ -48,12 +56,17 @@ impl OringData {
             }
             let fields: Vec<&str> = line.split(',').map(str::trim).collect();
             if !header_seen && fields.first().is_some_and(|f| f.parse::<f64>().is_err()) {
-                let expected = ["frequency_hz", "stiffness_n_per_m", "loss_factor"];
-                if fields != expected {
-                    return Err(format!("{origin}: line {}: header must be {}, got {}", i + 1, expected.join(","), fields.join(",")));
+                if fields.len() < 3 || fields[..3] != EXPECTED {
+                    return Err(format!("{origin}: line {}: header must be {}, got {}", i + 1, EXPECTED.join(","), fields.join(",")));
+                }
+                if fields.len() > 3 {
+                    warnings.push(format!("{origin}: line {}: columns {} are ignored (only {} are read)", i + 1, fields[3..].join(","), EXPECTED.join(",")));
                 }
                 header_seen = true;
                 continue;
+            }
+            if fields.len() > 3 && extra_fields_line.is_none() {
+                extra_fields_line = Some(i + 1);
             }
             let num = |k: usize, name: &str| -> Result<f64, String> {
                 fields.get(k).and_then(|f| f.parse::<f64>().ok()).filter(|v| v.is_finite()).ok_or_else(|| {
@@ -72,8 +85,11 @@ impl OringData {
         if points.len() < 3 {
             return Err(format!("{origin}: needs at least 3 data points, got {}", points.len()));
         }
+        if let Some(line) = extra_fields_line.filter(|_| warnings.is_empty()) {
+            warnings.push(format!("{origin}: line {line}: fields after the third ({}) are ignored", EXPECTED.join(",")));
+        }
         points.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-        Ok(Self { metadata, points })
+        Ok(Self { metadata, points, warnings })
     }
 
     pub fn read(path: &Path) -> Result<Self, String> {
@@ -113,5 +129,18 @@ mod tests {
         assert!(e.contains("frequency_hz > 0"), "{e}");
         let e = OringData::parse(&text.replace("frequency_hz,stiffness_n_per_m,loss_factor", "frequency_hz,stiffness"), "t").unwrap_err();
         assert!(e.contains("header"), "{e}");
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped_and_extra_columns_are_warned_about() {
+        let text = "frequency_hz,stiffness_n_per_m,loss_factor\n10,1e6,0.3\n100,2e6,0.4\n1000,4e6,0.5\n";
+        let d = OringData::parse(&format!("\u{feff}{text}"), "t").unwrap();
+        assert_eq!((d.points.len(), d.warnings.len()), (3, 0));
+        let wide = text.replace("loss_factor\n", "loss_factor,temperature_c\n").replace("0.3\n", "0.3,23\n");
+        let d = OringData::parse(&wide, "t").unwrap();
+        assert_eq!(d.points[0].loss_factor, 0.3);
+        assert!(d.warnings.len() == 1 && d.warnings[0].contains("temperature_c"), "{:?}", d.warnings);
+        let d = OringData::parse(&text.replace("0.4\n", "0.4,x\n"), "t").unwrap();
+        assert!(d.warnings.len() == 1 && d.warnings[0].contains("line 3"), "{:?}", d.warnings);
     }
 }

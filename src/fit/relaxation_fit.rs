@@ -39,6 +39,10 @@ pub struct RelaxationModel {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FitReport {
     pub terms: usize,
+    /// Terms of the pole grid dropped because their modulus was negligible
+    /// (below [`PRUNE_RELATIVE`] × K(∞)): each would add two fast states per
+    /// direction to a drop and change K(iω) by less than that fraction.
+    pub pruned_terms: usize,
     /// Max and RMS relative error of K(iω) over the data.
     pub max_relative_error: f64,
     pub rms_relative_error: f64,
@@ -149,11 +153,40 @@ impl RelaxationModel {
         }
         FitReport {
             terms: self.rates.len(),
+            pruned_terms: 0,
             max_relative_error: max,
             rms_relative_error: (sum / data.points.len() as f64).sqrt(),
             max_loss_factor_error: max_gamma,
         }
     }
+}
+
+/// A relaxation modulus below this fraction of K(∞) is negligible: it changes
+/// |K(iω)| by at most that fraction at any frequency, 500× below the default
+/// 5 % fit target and 200× below the 2 % scatter of the data. The QP leaves
+/// moduli of unneeded poles at 1e-10–1e-5 of K(∞), not at zero.
+pub const PRUNE_RELATIVE: f64 = 1e-4;
+
+/// Indices of the terms whose modulus is at least `PRUNE_RELATIVE` × K(∞) in
+/// at least one of `models` (all on the same pole grid).
+pub fn significant_terms(models: &[&RelaxationModel]) -> Vec<usize> {
+    let n = models.first().map_or(0, |m| m.rates.len());
+    (0..n).filter(|&j| models.iter().any(|m| m.moduli[j] >= PRUNE_RELATIVE * m.direct())).collect()
+}
+
+/// The fit on `rates` with negligible terms dropped and the rest refitted, and
+/// how many were dropped. At least one term is kept.
+pub fn fit_relaxation_pruned(data: &OringData, rates: &[f64]) -> Result<(RelaxationModel, usize), FitError> {
+    let model = fit_relaxation(data, rates)?;
+    let mut keep = significant_terms(&[&model]);
+    if keep.len() == rates.len() {
+        return Ok((model, 0));
+    }
+    if keep.is_empty() {
+        keep.push(0);
+    }
+    let kept: Vec<f64> = keep.iter().map(|&j| rates[j]).collect();
+    Ok((fit_relaxation(data, &kept)?, rates.len() - kept.len()))
 }
 
 /// `n` relaxation rates log-spaced over the data band widened by a decade on each side.
@@ -229,21 +262,55 @@ pub fn fit_relaxation(data: &OringData, rates: &[f64]) -> Result<RelaxationModel
     Ok(RelaxationModel { rates: rates.to_vec(), static_stiffness: x[0], moduli: x[1..].to_vec() })
 }
 
-/// The smallest number of terms (1..=max_terms) whose fit meets `target` max relative error.
-pub fn fit_relaxation_auto(data: &OringData, target: f64, max_terms: usize) -> Result<(RelaxationModel, FitReport), FitError> {
+/// The result of the automatic choice of the term count.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AutoFit {
+    pub model: RelaxationModel,
+    pub report: FitReport,
+    /// Term counts at which the QP solver failed, with its message: skipped,
+    /// the best fit of the others is kept.
+    pub solver_failures: Vec<(usize, String)>,
+}
+
+/// The smallest grid (1..=max_terms poles) whose pruned fit meets `target`
+/// max relative error, else the best fit found. A solver failure at one grid
+/// size skips that size; only when every size fails is it an error.
+pub fn fit_relaxation_auto(data: &OringData, target: f64, max_terms: usize) -> Result<AutoFit, FitError> {
+    fit_auto_with(data, target, max_terms, fit_relaxation_pruned)
+}
+
+fn fit_auto_with(
+    data: &OringData,
+    target: f64,
+    max_terms: usize,
+    mut fit: impl FnMut(&OringData, &[f64]) -> Result<(RelaxationModel, usize), FitError>,
+) -> Result<AutoFit, FitError> {
     let mut best: Option<(RelaxationModel, FitReport)> = None;
+    let mut solver_failures = Vec::new();
     for n in 1..=max_terms {
-        let model = fit_relaxation(data, &pole_grid(data, n))?;
-        let report = model.report(data);
+        let (model, pruned) = match fit(data, &pole_grid(data, n)) {
+            Ok(m) => m,
+            Err(e) => {
+                solver_failures.push((n, e.to_string()));
+                continue;
+            }
+        };
+        let report = FitReport { pruned_terms: pruned, ..model.report(data) };
         let better = best.as_ref().is_none_or(|(_, r)| report.max_relative_error < r.max_relative_error);
         if better {
             best = Some((model, report));
         }
         if report.max_relative_error <= target {
-            return Ok(best.unwrap());
+            break;
         }
     }
-    Ok(best.expect("max_terms ≥ 1"))
+    match best {
+        Some((model, report)) => Ok(AutoFit { model, report, solver_failures }),
+        None => Err(match solver_failures.pop() {
+            Some((n, e)) => FitError::Solver(format!("{e} at every grid size 1..={n}")),
+            None => FitError::Input("max_terms must be ≥ 1".into()),
+        }),
+    }
 }
 
 #[cfg(test)]
@@ -264,6 +331,7 @@ mod tests {
         let truth = RelaxationModel { rates: vec![], moduli: vec![], static_stiffness: 1.5e6 };
         let base = OringData {
             metadata: vec![],
+            warnings: vec![],
             points: (0..30).map(|i| OringPoint { frequency_hz: 10.0 * 100f64.powf(i as f64 / 29.0), stiffness: 1.0, loss_factor: 0.0 }).collect(),
         };
         let rates = pole_grid(&base, 7);
@@ -271,6 +339,7 @@ mod tests {
         truth.static_stiffness = 1.5e6;
         let data = OringData {
             metadata: vec![],
+            warnings: vec![],
             points: base
                 .points
                 .iter()
@@ -292,7 +361,7 @@ mod tests {
     #[test]
     fn fits_fractional_data_within_5_percent_and_stays_passive() {
         let data = synthetic_viton(10.0, 1);
-        let (m, r) = fit_relaxation_auto(&data, 0.05, 20).unwrap();
+        let AutoFit { model: m, report: r, .. } = fit_relaxation_auto(&data, 0.05, 20).unwrap();
         assert!(r.max_relative_error <= 0.05, "{r:?}");
         assert!(r.terms <= 12, "{r:?}");
         dense_check(&m);
@@ -304,5 +373,51 @@ mod tests {
             k += r / nalgebra::Complex::new(*p, omega);
         }
         assert!((k.re - re).abs() < 1e-6 * re && (k.im - im).abs() < 1e-6 * re);
+    }
+
+    /// Data from a model with three live terms on a seven-pole grid.
+    fn three_term_data() -> (OringData, Vec<f64>) {
+        let base = OringData {
+            metadata: vec![],
+            warnings: vec![],
+            points: (0..30).map(|i| OringPoint { frequency_hz: 10.0 * 100f64.powf(i as f64 / 29.0), stiffness: 1.0, loss_factor: 0.0 }).collect(),
+        };
+        let rates = pole_grid(&base, 7);
+        let truth = RelaxationModel { rates: rates.clone(), moduli: vec![0.0, 2e6, 0.0, 5e6, 0.0, 1e6, 0.0], static_stiffness: 1.5e6 };
+        let points = base
+            .points
+            .iter()
+            .map(|p| {
+                let (re, im) = truth.stiffness(2.0 * std::f64::consts::PI * p.frequency_hz);
+                OringPoint { frequency_hz: p.frequency_hz, stiffness: re, loss_factor: im / re }
+            })
+            .collect();
+        (OringData { points, ..base }, rates)
+    }
+
+    #[test]
+    fn negligible_terms_are_pruned_and_counted_without_losing_accuracy() {
+        let (data, rates) = three_term_data();
+        let (m, pruned) = fit_relaxation_pruned(&data, &rates).unwrap();
+        assert_eq!((m.rates.len(), pruned), (3, 4), "{:?}", m.moduli);
+        assert_eq!(m.rates, vec![rates[1], rates[3], rates[5]]);
+        assert!(m.report(&data).max_relative_error < 1e-6, "{:?}", m.report(&data));
+        // The automatic search reports the dropped terms.
+        let auto = fit_relaxation_auto(&data, 1e-9, 7).unwrap();
+        assert!(auto.report.pruned_terms > 0 && auto.report.terms + auto.report.pruned_terms <= 7, "{:?}", auto.report);
+        assert!(auto.model.moduli.iter().all(|k| *k >= PRUNE_RELATIVE * auto.model.direct()), "{:?}", auto.model.moduli);
+    }
+
+    #[test]
+    fn a_solver_failure_at_one_grid_size_keeps_the_best_fit_of_the_others() {
+        let data = synthetic_viton(10.0, 1);
+        let fit = |d: &OringData, r: &[f64]| if r.len() == 3 { Err(FitError::Solver("MaxIterations".into())) } else { fit_relaxation_pruned(d, r) };
+        // An unreachable target: every size is tried, the third fails.
+        let auto = fit_auto_with(&data, 1e-12, 5, fit).unwrap();
+        assert_eq!(auto.solver_failures, vec![(3, "the QP solver stopped with status \"MaxIterations\"".to_string())]);
+        let best = (1..=5).filter(|n| *n != 3).map(|n| fit_relaxation_pruned(&data, &pole_grid(&data, n)).unwrap().0.report(&data).max_relative_error);
+        assert_eq!(auto.report.max_relative_error, best.fold(f64::INFINITY, f64::min));
+        let all_fail = fit_auto_with(&data, 0.05, 2, |_: &OringData, _: &[f64]| Err(FitError::Solver("NumericalError".into()))).unwrap_err();
+        assert!(all_fail.to_string().contains("every grid size 1..=2"), "{all_fail}");
     }
 }

@@ -34,6 +34,16 @@ impl FractionalZener {
 /// The shipped synthetic set at a squeeze ratio (%): K_e = 2e6 N/m × (s/10)^1.3,
 /// K_g = 10 K_e, τ = 1/(2π·150 Hz), α = 0.6; 25 log-spaced points 10–1000 Hz.
 pub fn synthetic_viton(squeeze_percent: f64, seed: u64) -> OringData {
+    generate(squeeze_percent, seed, 0.02)
+}
+
+/// The shipped law without noise: the truth the synthetic sets sample.
+#[cfg(test)]
+pub(crate) fn noise_free(squeeze_percent: f64) -> OringData {
+    generate(squeeze_percent, 0, 0.0)
+}
+
+fn generate(squeeze_percent: f64, seed: u64, noise_amplitude: f64) -> OringData {
     let law = FractionalZener {
         k_equilibrium: 2e6 * (squeeze_percent / 10.0).powf(1.3),
         k_glassy: 2e7 * (squeeze_percent / 10.0).powf(1.3),
@@ -45,7 +55,7 @@ pub fn synthetic_viton(squeeze_percent: f64, seed: u64) -> OringData {
         .map(|i| {
             let f = 10.0 * 100f64.powf(i as f64 / 24.0);
             let (re, im) = law.stiffness(2.0 * std::f64::consts::PI * f);
-            let noise = |rng: &mut rand_chacha::ChaCha8Rng| 1.0 + 0.02 * (2.0 * rng.r#gen::<f64>() - 1.0);
+            let noise = |rng: &mut rand_chacha::ChaCha8Rng| 1.0 + noise_amplitude * (2.0 * rng.r#gen::<f64>() - 1.0);
             let k = re * noise(&mut rng);
             OringPoint { frequency_hz: (f * 1000.0).round() / 1000.0, stiffness: k, loss_factor: im / re * noise(&mut rng) }
         })
@@ -59,5 +69,5 @@ pub fn synthetic_viton(squeeze_percent: f64, seed: u64) -> OringData {
         ("temperature_c".into(), "25".into()),
         ("source".into(), "catcher fit::synthetic_viton".into()),
     ];
-    OringData { metadata, points }
+    OringData { metadata, points, warnings: Vec::new() }
 }

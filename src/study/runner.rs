@@ -41,6 +41,8 @@ pub struct LoadedStudy {
     /// Every file a run's case reads (O-ring data, fitted models), with the
     /// sha256 of its content: part of the study's identity ([`Self::hash`]).
     pub inputs: Vec<(PathBuf, String)>,
+    /// The first run's [`crate::case::BuiltCase::notes`] (how its inputs were read).
+    pub notes: Vec<String>,
 }
 
 impl LoadedStudy {
@@ -53,12 +55,13 @@ impl LoadedStudy {
             message: format!("{e} (study.base_case is relative to the study file)"),
         })?;
         let plan = plan(&spec)?;
-        let mut study = Self { spec, spec_text, base_case_path, base_case_text, plan, inputs: Vec::new() };
+        let mut study = Self { spec, spec_text, base_case_path, base_case_text, plan, inputs: Vec::new(), notes: Vec::new() };
         study.inputs = study.read_inputs()?;
         // Fail early on a path that does not exist in the case or a value it rejects.
         if let (Some(d), Some(s)) = (study.plan.designs.first(), study.plan.samples.first()) {
             let case = study.build_case(&RunTask { id: 0, design_index: 0, sample_index: 0, design: d.clone(), sample: s.clone() })?;
             study.check_metrics_are_computed(&case)?;
+            study.notes = case.notes;
             // And every baseline (the last designs).
             let n = study.plan.designs.len();
             for (k, d) in study.plan.designs[n - study.spec.baseline.len()..].iter().enumerate() {
