@@ -63,15 +63,15 @@ fn groove_ratio_sweep_follows_the_closed_form() {
 #[test]
 fn bad_damper_input_is_named_with_its_allowed_range() {
     for (set, field, allowed) in [
-        ("bearing.support.film_clearance_mm=-0.1", "support.film_clearance_mm", "must be > 0"),
-        ("bearing.support.length_mm=0", "support.length_mm", "must be > 0"),
-        ("bearing.support.diameter_mm=-5", "support.diameter_mm", "must be > 0"),
-        ("bearing.support.viscosity_pa_s=0", "support.viscosity_pa_s", "must be > 0"),
-        ("bearing.support.density_kg_m3=-1", "support.density_kg_m3", "must be > 0"),
-        ("bearing.support.groove_length_mm=70", "support.groove_length_mm", "shorter than the damper"),
-        ("bearing.support.groove_clearance_ratio=0.5", "support.groove_clearance_ratio", "must be ≥ 1"),
+        ("bearing.support.film_clearance_mm=-0.1", "support.film_clearance_mm", "must be in [1e-3, 1e1] mm"),
+        ("bearing.support.length_mm=0", "support.length_mm", "must be in [1e-1, 1e4] mm"),
+        ("bearing.support.diameter_mm=-5", "support.diameter_mm", "must be in [1e0, 1e4] mm"),
+        ("bearing.support.viscosity_pa_s=0", "support.viscosity_pa_s", "must be in [1e-6, 1e3] Pa·s"),
+        ("bearing.support.density_kg_m3=-1", "support.density_kg_m3", "must be in [1e-2, 2e4] kg/m³"),
+        ("bearing.support.groove_length_mm=70", "support.groove_length_mm", "or in [1e-3 mm, length_mm = "),
+        ("bearing.support.groove_clearance_ratio=0.5", "support.groove_clearance_ratio", "must be in [1, 1000]"),
         ("bearing.support.mesh_axial_groove=0", "support.mesh_axial_groove", "groove must be resolved"),
-        ("bearing.support.mesh_circumferential=6", "support.mesh_circumferential", "must be ≥ 12"),
+        ("bearing.support.mesh_circumferential=6", "support.mesh_circumferential", "must be in [12, 720]"),
         ("bearing.support.cavitation=\"swift\"", "swift", "expected `gumbel` or `none`"),
     ] {
         let out = catcher()

@@ -377,12 +377,15 @@ fn editing_a_data_file_the_case_reads_changes_the_study_identity() {
 #[test]
 fn a_diverging_drop_is_a_failed_run_with_its_reason_and_the_study_goes_on() {
     let dir = tempfile::tempdir().unwrap();
-    let case = std::fs::canonicalize("studies/cases/ring-soft-mu035.toml").unwrap();
+    // RK4 at a fixed step: 1 ms is far beyond its stability limit on the contact
+    // (every input in range, so the case is accepted and the drop diverges).
+    let case = dir.path().join("rk4.toml");
+    std::fs::write(&case, std::fs::read_to_string("studies/cases/ring-soft-mu035.toml").unwrap() + "\n[solver]\nmethod = \"rk4\"\n").unwrap();
     let study = dir.path().join("div.toml");
     std::fs::write(
         &study,
         format!(
-            "[study]\nname = \"div\"\nbase_case = \"{}\"\nduration_s = 0.01\n\n[[design]]\npath = \"bearing.support.stiffness_n_per_m\"\nvalues = [5e8, 1e300, 1e9]\n\n[[objective]]\nmetric = \"peak_contact_force_n\"\nsense = \"minimize\"\n",
+            "[study]\nname = \"div\"\nbase_case = \"{}\"\nduration_s = 0.01\n\n[[design]]\npath = \"solver.rk4_step_s\"\nvalues = [2e-6, 1e-3, 4e-6]\n\n[[objective]]\nmetric = \"peak_contact_force_n\"\nsense = \"minimize\"\n",
             case.display()
         ),
     )
@@ -465,4 +468,42 @@ fn a_run_held_by_another_host_is_reclaimed_after_its_lease() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("1 simulated now"), "{text}");
     assert!(runs(&db, "lease").iter().all(|r| r.status == "done"));
+}
+
+/// A write that fails mid-study (here a trigger standing in for a full disk)
+/// ends the study with the error, status 1 and promptly; what was committed
+/// stays, and the rerun, once the disk is fixed, finishes every run once.
+#[test]
+fn a_write_error_stops_the_study_with_its_message_and_the_rerun_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write_study(dir.path(), "wfail", 4, 0.02);
+    let db = dir.path().join("s.db");
+    let sql = |statement: &str| {
+        blocking(async {
+            drop(Store::open(&db).await.unwrap());
+            let options = sqlx::sqlite::SqliteConnectOptions::new().filename(&db);
+            let pool = sqlx::SqlitePool::connect_with(options).await.unwrap();
+            sqlx::query(statement).execute(&pool).await.unwrap();
+            pool.close().await;
+        })
+    };
+    sql("CREATE TRIGGER disk_full BEFORE UPDATE OF status ON runs \
+         WHEN NEW.status = 'done' AND (SELECT COUNT(*) FROM runs WHERE status = 'done') >= 2 \
+         BEGIN SELECT RAISE(ABORT, 'test: database or disk is full'); END");
+    let started = std::time::Instant::now();
+    let out = catcher().args(["study", "run", "--quiet", "--jobs", "2"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "a write error is a runtime failure: {stderr}");
+    assert!(stderr.contains("database or disk is full"), "{stderr}");
+    assert!(started.elapsed() < Duration::from_secs(60), "the study must stop, not hang");
+    let rows = runs(&db, "wfail");
+    let done_before = rows.iter().filter(|r| r.status == "done").count();
+    assert!(done_before <= 2, "{done_before}");
+    assert!(rows.iter().filter(|r| r.status == "done").all(|r| r.metrics.get(Metric::PeakContactForceN).is_some()));
+
+    sql("DROP TRIGGER disk_full");
+    let out = catcher().args(["study", "run", "--quiet"]).arg(&study).arg("--db").arg(&db).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(simulated_now(&out.stdout), 8 - done_before, "{}", String::from_utf8_lossy(&out.stdout));
+    assert!(runs(&db, "wfail").iter().all(|r| r.status == "done"));
 }

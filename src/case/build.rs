@@ -22,6 +22,7 @@ pub const ROS2_TOLERANCE: f64 = 1e-4;
 
 use super::bearing_catalogue::{self, BallGeometry};
 use super::error::CaseError;
+use super::ranges::{non_negative, positive};
 use super::spec::*;
 
 const MM: f64 = 1e-3;
@@ -40,27 +41,11 @@ pub struct BuiltCase {
     pub notes: Vec<String>,
 }
 
-fn positive(field: &str, v: f64) -> Result<f64, CaseError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(CaseError::invalid(field, format!("must be > 0, got {v}")))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<f64, CaseError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(CaseError::invalid(field, format!("must be ≥ 0, got {v}")))
-    }
-}
-
 fn in_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, CaseError> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(v)
     } else {
-        Err(CaseError::invalid(field, format!("must be in [{lo}, {hi}], got {v}")))
+        Err(CaseError::invalid(field, format!("must be in [{lo}, {hi}], got {}", super::ranges::show(v))))
     }
 }
 
@@ -203,8 +188,8 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
 
 fn build_friction(fr: &FrictionSpec, f: &dyn Fn(&str) -> String) -> Result<StribeckFriction, CaseError> {
     Ok(StribeckFriction {
-        mu_static: non_negative(&f("friction.mu_static"), fr.mu_static)?,
-        mu_dynamic: non_negative(&f("friction.mu_dynamic"), fr.mu_dynamic)?,
+        mu_static: in_range(&f("friction.mu_static"), fr.mu_static, 0.0, 10.0)?,
+        mu_dynamic: in_range(&f("friction.mu_dynamic"), fr.mu_dynamic, 0.0, 10.0)?,
         epsilon_f: positive(&f("friction.epsilon_f_s_per_m"), fr.epsilon_f_s_per_m)?,
         delta_f: non_negative(&f("friction.delta_f_s_per_m"), fr.delta_f_s_per_m)?,
     })
@@ -215,8 +200,8 @@ fn build_drag(d: Option<&DragSpec>, f: &dyn Fn(&str) -> String, bearing_pitch_mm
     Ok(match d {
         None => DragTorque::none(),
         Some(d) => DragTorque {
-            f0: non_negative(&f("drag.f0"), d.f0)?,
-            f1: non_negative(&f("drag.f1"), d.f1)?,
+            f0: in_range(&f("drag.f0"), d.f0, 0.0, 1e3)?,
+            f1: in_range(&f("drag.f1"), d.f1, 0.0, 1.0)?,
             viscosity_cst: non_negative(&f("drag.viscosity_cst"), d.viscosity_cst)?,
             pitch_diameter: match d.pitch_diameter_mm.or(bearing_pitch_mm) {
                 Some(p) => positive(&f("drag.pitch_diameter_mm"), p)? * MM,
@@ -233,7 +218,7 @@ fn build_support(
     notes: &mut Vec<String>,
 ) -> Result<Support, CaseError> {
     Ok(match s {
-        SupportSpec::Oring { data, model, squeeze_ratio_percent, n_rings, terms, target_error } => {
+        SupportSpec::Oring(OringSpec { data, model, squeeze_ratio_percent, n_rings, terms, target_error }) => {
             let model = match (data.is_empty(), model) {
                 (false, None) => {
                     let squeeze = squeeze_ratio_percent.ok_or_else(|| {
@@ -244,8 +229,8 @@ fn build_support(
                         .map(|p| crate::fit::OringData::read(&base_dir.join(p)))
                         .collect::<Result<Vec<_>, _>>()
                         .map_err(|m| CaseError::invalid(f("support.data"), m))?;
-                    if terms == &Some(0) {
-                        return Err(CaseError::invalid(f("support.terms"), "must be ≥ 1, got 0"));
+                    if let Some(n) = terms.filter(|n| !(1..=crate::fit::MAX_POLE_GRID).contains(n)) {
+                        return Err(CaseError::invalid(f("support.terms"), format!("must be in [1, {}], got {n}", crate::fit::MAX_POLE_GRID)));
                     }
                     notes.extend(sets.iter().flat_map(|s| s.warnings.iter().cloned()));
                     let at = crate::fit::model_at_squeeze(&sets, squeeze, *terms, positive(&f("support.target_error"), *target_error)?)
@@ -265,15 +250,15 @@ fn build_support(
                 residues: model.residues(),
                 direct: model.direct(),
                 rates: model.rates,
-                n_rings: positive(&f("support.n_rings"), *n_rings)?,
+                n_rings: in_range(&f("support.n_rings"), *n_rings, 1.0, 100.0)?,
             })
         }
         SupportSpec::Sfd(sfd) => Support::Sfd(super::damper::squeeze_film_damper(sfd, f)?),
-        SupportSpec::Fixed { stiffness_n_per_m, damping_ns_per_m } => Support::Fixed(LinearMount {
+        SupportSpec::Fixed(FixedSpec { stiffness_n_per_m, damping_ns_per_m }) => Support::Fixed(LinearMount {
             stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
             damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
         }),
-        SupportSpec::Spring { stiffness_n_per_m, damping_ns_per_m } => Support::Spring(LinearMount {
+        SupportSpec::Spring(SpringSpec { stiffness_n_per_m, damping_ns_per_m }) => Support::Spring(LinearMount {
             stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
             damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
         }),
@@ -518,7 +503,7 @@ fn build_ball(
                 n_segments: fs.n_segments,
                 curve,
                 calibrated_coefficient_pa,
-                surface_friction: non_negative(&f("fatigue.surface_friction"), fs.surface_friction)?,
+                surface_friction: in_range(&f("fatigue.surface_friction"), fs.surface_friction, 0.0, 10.0)?,
             }
         },
     };
@@ -579,7 +564,7 @@ fn build_rotor(r: &RotorSpec) -> Result<Rotor, CaseError> {
         None => RayleighDamping::default(),
         Some(d) => match (d.zeta, d.frequencies_hz, d.alpha_m_per_s, d.alpha_k_s) {
             (Some(z), Some([f1, f2]), None, None) => {
-                let z = non_negative("rotor.damping.zeta", z)?;
+                let z = in_range("rotor.damping.zeta", z, 0.0, 10.0)?;
                 let f1 = positive("rotor.damping.frequencies_hz[0]", f1)?;
                 let f2 = positive("rotor.damping.frequencies_hz[1]", f2)?;
                 if f1 == f2 {

@@ -10,7 +10,9 @@ mod build;
 mod damper;
 mod error;
 mod overrides;
+mod ranges;
 mod spec;
+mod tagged;
 
 pub use build::{BuiltCase, build, build_in};
 pub use damper::FILM_TABLE_POINTS;

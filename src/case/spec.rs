@@ -121,11 +121,21 @@ pub struct AmbSpec {
 }
 
 /// An auxiliary bearing; `type` selects the model.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum BearingSpec {
     Ring(RingSpec),
     Ball(BallSpec),
+}
+
+impl<'de> Deserialize<'de> for BearingSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let (name, body) = super::tagged::split(d, "type", &["ring", "ball"])?;
+        Ok(match name.as_str() {
+            "ring" => Self::Ring(super::tagged::body(body)?),
+            _ => Self::Ball(super::tagged::body(body)?),
+        })
+    }
 }
 
 impl BearingSpec {
@@ -149,7 +159,7 @@ impl CaseSpec {
     pub fn input_files(&self) -> Vec<String> {
         let mut files = Vec::new();
         for b in &self.bearing {
-            if let SupportSpec::Oring { data, model, .. } = b.support() {
+            if let SupportSpec::Oring(OringSpec { data, model, .. }) = b.support() {
                 files.extend(data.iter().cloned());
                 files.extend(model.iter().cloned());
             }
@@ -412,42 +422,66 @@ pub struct DragSpec {
 }
 
 /// Support of the race; `type` selects it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
 pub enum SupportSpec {
-    /// Race in the housing: housing stiffness, default 1e9 N/m, damping default 1e3 N·s/m.
-    Fixed {
-        #[serde(default = "default_housing_k")]
-        stiffness_n_per_m: f64,
-        #[serde(default = "default_housing_c")]
-        damping_ns_per_m: f64,
-    },
-    /// Race on a spring–damper (e.g. a squirrel cage, 5e8 N/m).
-    Spring {
-        stiffness_n_per_m: f64,
-        #[serde(default)]
-        damping_ns_per_m: f64,
-    },
-    /// Race in elastomer O-rings (chapter V): one ring's frequency-dependent
-    /// stiffness from data files (relative to the case file), fitted and
-    /// interpolated to the squeeze ratio.
-    Oring {
-        /// O-ring data files (CSV), fitted on one pole grid and interpolated at `squeeze_ratio_percent`…
-        #[serde(default)]
-        data: Vec<String>,
-        /// …or one fitted model (`model.json` of `catcher fit-oring`) used as it is.
-        model: Option<String>,
-        /// Required with `data`; with `model`, checked against the model's metadata.
-        squeeze_ratio_percent: Option<f64>,
-        #[serde(default = "default_rings")]
-        n_rings: f64,
-        terms: Option<usize>,
-        #[serde(default = "default_fit_error")]
-        target_error: f64,
-    },
+    Fixed(FixedSpec),
+    Spring(SpringSpec),
+    Oring(OringSpec),
     /// Race in a centre-grooved squeeze-film damper on a squirrel cage
     /// (chapter III, Table 5).
     Sfd(SfdSpec),
+}
+
+impl<'de> Deserialize<'de> for SupportSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let (name, body) = super::tagged::split(d, "type", &["fixed", "spring", "oring", "sfd"])?;
+        Ok(match name.as_str() {
+            "fixed" => Self::Fixed(super::tagged::body(body)?),
+            "spring" => Self::Spring(super::tagged::body(body)?),
+            "oring" => Self::Oring(super::tagged::body(body)?),
+            _ => Self::Sfd(super::tagged::body(body)?),
+        })
+    }
+}
+
+/// Race in the housing: housing stiffness, default 1e9 N/m, damping default 1e3 N·s/m.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FixedSpec {
+    #[serde(default = "default_housing_k")]
+    pub stiffness_n_per_m: f64,
+    #[serde(default = "default_housing_c")]
+    pub damping_ns_per_m: f64,
+}
+
+/// Race on a spring–damper (e.g. a squirrel cage, 5e8 N/m).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringSpec {
+    pub stiffness_n_per_m: f64,
+    #[serde(default)]
+    pub damping_ns_per_m: f64,
+}
+
+/// Race in elastomer O-rings (chapter V): one ring's frequency-dependent
+/// stiffness from data files (relative to the case file), fitted and
+/// interpolated to the squeeze ratio.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OringSpec {
+    /// O-ring data files (CSV), fitted on one pole grid and interpolated at `squeeze_ratio_percent`…
+    #[serde(default)]
+    pub data: Vec<String>,
+    /// …or one fitted model (`model.json` of `catcher fit-oring`) used as it is.
+    pub model: Option<String>,
+    /// Required with `data`; with `model`, checked against the model's metadata.
+    pub squeeze_ratio_percent: Option<f64>,
+    #[serde(default = "default_rings")]
+    pub n_rings: f64,
+    pub terms: Option<usize>,
+    #[serde(default = "default_fit_error")]
+    pub target_error: f64,
 }
 
 fn default_rings() -> f64 {

@@ -40,8 +40,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if !(a.target_error > 0.0) {
         return Err(UsageError(format!("--target-error must be > 0, got {}", a.target_error)).into());
     }
-    if a.terms == Some(0) {
-        return Err(UsageError("--terms must be ≥ 1, got 0".into()).into());
+    if let Some(n) = a.terms.filter(|n| !(1..=MAX_GRID).contains(n)) {
+        return Err(UsageError(format!("--terms must be in [1, {MAX_GRID}], got {n}")).into());
     }
     std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
     match a.squeeze_ratio_percent {
@@ -114,8 +114,8 @@ fn interpolated(a: &Args, sets: &[OringData], q: f64) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Largest pole grid the automatic choice tries.
-const MAX_GRID: usize = 24;
+/// Largest pole grid.
+const MAX_GRID: usize = catcher::fit::MAX_POLE_GRID;
 
 fn metadata_json(meta: &[(String, String)]) -> serde_json::Value {
     serde_json::Value::Object(meta.iter().map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone()))).collect())

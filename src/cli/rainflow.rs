@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use catcher::life::{ShearSnCurve, miner_damage, rainflow};
+use catcher::life::{ShearSnCurve, miner_damage, parse_series, rainflow};
 
 use super::UsageError;
 
@@ -26,23 +26,7 @@ pub struct Args {
 
 fn read_series(path: &PathBuf) -> anyhow::Result<Vec<f64>> {
     let text = std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read '{}': {e}", path.display())))?;
-    let mut values = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let field = line.rsplit([',', ';', '\t']).next().unwrap_or(line).trim();
-        match field.parse::<f64>() {
-            Ok(v) if v.is_finite() => values.push(v),
-            _ if values.is_empty() && i == 0 => continue, // header
-            _ => return Err(UsageError(format!("{}: line {}: '{field}' is not a number", path.display(), i + 1)).into()),
-        }
-    }
-    if values.is_empty() {
-        return Err(UsageError(format!("{}: no values", path.display())).into());
-    }
-    Ok(values)
+    Ok(parse_series(&text, &path.display().to_string()).map_err(UsageError)?)
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {

@@ -5,6 +5,13 @@
 
 use std::path::Path;
 
+/// Accepted ranges: wider than any elastomer test (DMA runs 0.01 Hz–10 kHz,
+/// O-rings are 1e3–1e9 N/m) and narrow enough for the fit's weights and pole
+/// grid (a decade beyond the data) to stay finite.
+pub const FREQUENCY_RANGE_HZ: (f64, f64) = (1e-6, 1e8);
+pub const STIFFNESS_RANGE_N_PER_M: (f64, f64) = (1e-3, 1e13);
+pub const LOSS_FACTOR_RANGE: (f64, f64) = (0.0, 100.0);
+
 /// One measured point: complex stiffness `K* = K_s (1 + iγ)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OringPoint {
@@ -74,11 +81,14 @@ impl OringData {
                 })
             };
             let p = OringPoint { frequency_hz: num(0, "frequency_hz")?, stiffness: num(1, "stiffness_n_per_m")?, loss_factor: num(2, "loss_factor")? };
-            if p.frequency_hz <= 0.0 || p.stiffness <= 0.0 || p.loss_factor < 0.0 {
-                return Err(format!(
-                    "{origin}: line {}: need frequency_hz > 0, stiffness_n_per_m > 0, loss_factor ≥ 0, got {}, {}, {}",
-                    i + 1, p.frequency_hz, p.stiffness, p.loss_factor
-                ));
+            for (name, v, (lo, hi)) in [
+                ("frequency_hz", p.frequency_hz, FREQUENCY_RANGE_HZ),
+                ("stiffness_n_per_m", p.stiffness, STIFFNESS_RANGE_N_PER_M),
+                ("loss_factor", p.loss_factor, LOSS_FACTOR_RANGE),
+            ] {
+                if !(v >= lo && v <= hi) {
+                    return Err(format!("{origin}: line {}: {name} must be in [{lo:e}, {hi:e}], got {v}", i + 1));
+                }
             }
             points.push(p);
         }
@@ -126,7 +136,9 @@ mod tests {
         let e = OringData::parse(&text.replace("1000,4e6,0.5", "1000,4e6"), "t").unwrap_err();
         assert!(e.contains("line 6") && e.contains("loss_factor"), "{e}");
         let e = OringData::parse(&text.replace("100,2e6,0.4", "0,2e6,0.4"), "t").unwrap_err();
-        assert!(e.contains("frequency_hz > 0"), "{e}");
+        assert!(e.contains("line 4: frequency_hz must be in [1e-6, 1e8], got 0"), "{e}");
+        let e = OringData::parse(&text.replace("100,2e6,0.4", "100,1e-320,0.4"), "t").unwrap_err();
+        assert!(e.contains("stiffness_n_per_m must be in"), "{e}");
         let e = OringData::parse(&text.replace("frequency_hz,stiffness_n_per_m,loss_factor", "frequency_hz,stiffness"), "t").unwrap_err();
         assert!(e.contains("header"), "{e}");
     }

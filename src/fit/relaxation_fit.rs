@@ -161,6 +161,9 @@ impl RelaxationModel {
     }
 }
 
+/// Largest pole grid the automatic choice tries and a fixed choice may ask for.
+pub const MAX_POLE_GRID: usize = 24;
+
 /// A relaxation modulus below this fraction of K(∞) is negligible: it changes
 /// |K(iω)| by at most that fraction at any frequency, 500× below the default
 /// 5 % fit target and 200× below the 2 % scatter of the data. The QP leaves
@@ -251,15 +254,30 @@ pub fn fit_relaxation(data: &OringData, rates: &[f64]) -> Result<RelaxationModel
     let a_csc = CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), vec![-1.0; n]);
     let b = vec![0.0; n];
     let cones = [NonnegativeConeT(n)];
-    let settings = DefaultSettingsBuilder::default().verbose(false).max_iter(200).tol_gap_abs(1e-12).tol_gap_rel(1e-12).tol_feas(1e-12).build().map_err(|e| FitError::Solver(format!("{e:?}")))?;
-    let mut solver = DefaultSolver::new(&p_csc, &q, &a_csc, &b, &cones, settings).map_err(|e| FitError::Solver(format!("{e:?}")))?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-        other => return Err(FitError::Solver(format!("{other:?}"))),
+    // Tight tolerances first; data spanning many decades of weight can stall
+    // the interior point there, and a looser solve is then the honest answer
+    // (the fit report states its error either way).
+    let mut last = None;
+    for tol in [1e-12, 1e-8] {
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(200)
+            .tol_gap_abs(tol)
+            .tol_gap_rel(tol)
+            .tol_feas(tol)
+            .build()
+            .map_err(|e| FitError::Solver(format!("{e:?}")))?;
+        let mut solver = DefaultSolver::new(&p_csc, &q, &a_csc, &b, &cones, settings).map_err(|e| FitError::Solver(format!("{e:?}")))?;
+        solver.solve();
+        match solver.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                let x: Vec<f64> = solver.solution.x.iter().map(|v| v.max(0.0) * scale).collect();
+                return Ok(RelaxationModel { rates: rates.to_vec(), static_stiffness: x[0], moduli: x[1..].to_vec() });
+            }
+            other => last = Some(other),
+        }
     }
-    let x: Vec<f64> = solver.solution.x.iter().map(|v| v.max(0.0) * scale).collect();
-    Ok(RelaxationModel { rates: rates.to_vec(), static_stiffness: x[0], moduli: x[1..].to_vec() })
+    Err(FitError::Solver(format!("{:?}", last.expect("two attempts"))))
 }
 
 /// The result of the automatic choice of the term count.

@@ -96,7 +96,7 @@ pub fn model_at_squeeze(
         Some(n) => n,
         None => tagged
             .iter()
-            .map(|(_, s)| fit_relaxation_auto(s, target_error, 24).map(|a| a.report.terms + a.report.pruned_terms))
+            .map(|(_, s)| fit_relaxation_auto(s, target_error, super::relaxation_fit::MAX_POLE_GRID).map(|a| a.report.terms + a.report.pruned_terms))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| e.to_string())?
             .into_iter()

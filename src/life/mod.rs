@@ -6,9 +6,11 @@ mod miner;
 mod rainflow;
 mod segment_damage;
 mod sn_curve;
+mod stress_series;
 
 pub use crate::model::contact::{HertzPoint, PointContact, orthogonal_shear_ratio};
 pub use miner::{Damage, miner_damage};
 pub use rainflow::{Cycle, RainflowCounter, rainflow, turning_points};
 pub use segment_damage::{DamageReport, DamageTracker, InnerRaceDamage, damage_tracker};
 pub use sn_curve::ShearSnCurve;
+pub use stress_series::parse_series;

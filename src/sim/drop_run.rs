@@ -254,7 +254,7 @@ impl<'a> Recorder<'a> {
             track.whirl.update(t, port.position, report.penetration > -CONTACT_BAND * c, report.normal_force);
             if report.penetration > c {
                 self.diverged = Some(format!(
-                    "bearing '{}': shaft penetrated the race by {:.3e} m, more than the clearance",
+                    "the simulation diverged: bearing '{}': shaft penetrated the race by {:.3e} m, more than the clearance",
                     self.system.model.bearings[i].name(),
                     report.penetration
                 ));

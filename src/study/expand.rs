@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::error::StudyError;
-use super::spec::{BASELINE_KEY, Doe, StudySpec, Variable};
+use super::spec::{BASELINE_KEY, Doe, MAX_POINTS, StudySpec, Variable};
 
 /// Values of the varied case fields, by dotted path, in the study's order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -42,9 +42,14 @@ impl Plan {
 
 /// Every combination of the variables' values (the first varies slowest).
 fn cartesian(vars: &[Variable], kind: &str) -> Result<Vec<Assignment>, StudyError> {
+    let all_levels = vars.iter().enumerate().map(|(i, v)| v.levels_checked(&format!("{kind}[{i}]"), false)).collect::<Result<Vec<_>, _>>()?;
+    let points = all_levels.iter().try_fold(1usize, |n, l| n.checked_mul(l.len()).filter(|&p| p <= MAX_POINTS));
+    if points.is_none() {
+        let counts: Vec<String> = all_levels.iter().map(|l| l.len().to_string()).collect();
+        return Err(StudyError::invalid(kind, format!("the grid has {} points, more than the {MAX_POINTS} a study may expand to", counts.join(" × "))));
+    }
     let mut out = vec![Assignment(vec![])];
-    for (i, v) in vars.iter().enumerate() {
-        let levels = v.levels_checked(&format!("{kind}[{i}]"), false)?;
+    for (v, levels) in vars.iter().zip(all_levels) {
         out = out
             .into_iter()
             .flat_map(|a| {
@@ -104,6 +109,12 @@ pub fn plan(spec: &StudySpec) -> Result<Plan, StudyError> {
         designs.into_iter().map(|a| tag(a, 0)).chain(baselines).collect()
     };
     let samples = cartesian(&spec.uncertain, "uncertain")?;
+    if designs.len().saturating_mul(samples.len()) > MAX_POINTS {
+        return Err(StudyError::invalid(
+            "design/uncertain",
+            format!("{} designs × {} samples is more than the {MAX_POINTS} runs a study may have", designs.len(), samples.len()),
+        ));
+    }
     Ok(Plan { designs, samples })
 }
 

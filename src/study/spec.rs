@@ -275,8 +275,8 @@ impl StudySpec {
         match &self.doe {
             Doe::Grid => {}
             Doe::LatinHypercube { samples, .. } => {
-                if *samples == 0 {
-                    return Err(StudyError::invalid("doe.samples", "must be ≥ 1"));
+                if *samples == 0 || *samples > MAX_POINTS {
+                    return Err(StudyError::invalid("doe.samples", format!("must be in [1, {MAX_POINTS}], got {samples}")));
                 }
             }
             Doe::List { points } => {
@@ -353,6 +353,11 @@ impl StudySpec {
     }
 }
 
+/// Most design points (or uncertain samples, or runs) a study may expand to:
+/// a million drops is years on a workstation and gigabytes of plan; beyond it
+/// a study is a typo, refused before anything is allocated.
+pub const MAX_POINTS: usize = 1_000_000;
+
 impl Variable {
     /// The values a grid takes; `continuous` only checks min/max (for Latin hypercubes).
     pub fn levels_checked(&self, field: &str, continuous: bool) -> Result<Vec<f64>, StudyError> {
@@ -375,8 +380,8 @@ impl Variable {
                     return Err(StudyError::invalid(f("min"), format!("log spacing needs min > 0, got {lo}")));
                 }
                 let n = self.levels.unwrap_or(5);
-                if n < 2 && !continuous {
-                    return Err(StudyError::invalid(f("levels"), format!("must be ≥ 2, got {n}")));
+                if (n < 2 && !continuous) || n > MAX_POINTS {
+                    return Err(StudyError::invalid(f("levels"), format!("must be in [2, {MAX_POINTS}], got {n}")));
                 }
                 Ok((0..n)
                     .map(|i| {
