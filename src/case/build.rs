@@ -93,7 +93,7 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
         let width = positive(&f("width_mm"), r.width_mm)? * MM;
         let friction = build_friction(&r.friction, &f)?;
         let drag = build_drag(r.drag.as_ref(), &f, None)?;
-        let support = build_support(&r.support, &f, base_dir, &mut notes)?;
+        let support = build_support(&r.support, &f, base_dir, &mut notes, None)?;
         bearings.push(AuxBearing::Ring(RingBearing {
             name: r.name.clone(),
             node: at,
@@ -211,11 +211,13 @@ fn build_drag(d: Option<&DragSpec>, f: &dyn Fn(&str) -> String, bearing_pitch_mm
     })
 }
 
+/// `race_diameter`: the outer diameter of the race the support holds, m, where the bearing model knows it.
 fn build_support(
     s: &SupportSpec,
     f: &dyn Fn(&str) -> String,
     base_dir: &std::path::Path,
     notes: &mut Vec<String>,
+    race_diameter: Option<f64>,
 ) -> Result<Support, CaseError> {
     Ok(match s {
         SupportSpec::Oring(OringSpec { data, model, squeeze_ratio_percent, n_rings, terms, target_error }) => {
@@ -254,6 +256,7 @@ fn build_support(
             })
         }
         SupportSpec::Sfd(sfd) => Support::Sfd(super::damper::squeeze_film_damper(sfd, f)?),
+        SupportSpec::WavySpring(w) => Support::WavySpring(super::wavy_spring::wavy_spring(w, f, race_diameter)?),
         SupportSpec::Fixed(FixedSpec { stiffness_n_per_m, damping_ns_per_m }) => Support::Fixed(LinearMount {
             stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
             damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
@@ -484,7 +487,7 @@ fn build_ball(
         race_spin_inertia: 0.0,
         outer_race_mass,
         drag: build_drag(b.drag.as_ref(), &f, Some(g.pitch_diameter_mm))?,
-        support: build_support(&b.support, &f, base_dir, notes)?,
+        support: build_support(&b.support, &f, base_dir, notes, Some(outer_diameter))?,
         gravity,
         fatigue: {
             let fs = &b.fatigue;

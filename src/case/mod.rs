@@ -13,6 +13,7 @@ mod overrides;
 mod ranges;
 mod spec;
 mod tagged;
+mod wavy_spring;
 
 pub use build::{BuiltCase, build, build_in};
 pub use damper::FILM_TABLE_POINTS;

@@ -431,16 +431,19 @@ pub enum SupportSpec {
     /// Race in a centre-grooved squeeze-film damper on a squirrel cage
     /// (chapter III, Table 5).
     Sfd(SfdSpec),
+    /// Race in a wavy friction spring (chapter IV, Table 6).
+    WavySpring(WavySpringSpec),
 }
 
 impl<'de> Deserialize<'de> for SupportSpec {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let (name, body) = super::tagged::split(d, "type", &["fixed", "spring", "oring", "sfd"])?;
+        let (name, body) = super::tagged::split(d, "type", &["fixed", "spring", "oring", "sfd", "wavy_spring"])?;
         Ok(match name.as_str() {
             "fixed" => Self::Fixed(super::tagged::body(body)?),
             "spring" => Self::Spring(super::tagged::body(body)?),
             "oring" => Self::Oring(super::tagged::body(body)?),
-            _ => Self::Sfd(super::tagged::body(body)?),
+            "sfd" => Self::Sfd(super::tagged::body(body)?),
+            _ => Self::WavySpring(super::tagged::body(body)?),
         })
     }
 }
@@ -482,6 +485,116 @@ pub struct OringSpec {
     pub terms: Option<usize>,
     #[serde(default = "default_fit_error")]
     pub target_error: f64,
+}
+
+/// A wavy friction spring (Table 6 names and defaults; docs/assumptions.md, "Wavy friction spring").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WavySpringSpec {
+    #[serde(default = "wfs::n_bumps")]
+    pub n_bumps: usize,
+    #[serde(default = "wfs::thickness_mm")]
+    pub thickness_mm: f64,
+    #[serde(default = "wfs::width_mm")]
+    pub width_mm: f64,
+    #[serde(default = "wfs::e_pa")]
+    pub e_pa: f64,
+    #[serde(default = "wfs::nu")]
+    pub nu: f64,
+    #[serde(default = "wfs::density_kg_m3")]
+    pub density_kg_m3: f64,
+    /// Lengths of a bump's six elements (Fig. 42), mm.
+    #[serde(default = "wfs::element_lengths_mm")]
+    pub element_lengths_mm: Vec<f64>,
+    /// Their angles against the strip's base line, degrees (rising positive).
+    #[serde(default = "wfs::element_angles_deg")]
+    pub element_angles_deg: Vec<f64>,
+    /// Arc the spring covers, degrees.
+    #[serde(default = "wfs::arc_deg")]
+    pub arc_deg: f64,
+    /// Direction of the middle of the gap between the ends, degrees from +y towards +z (90: top).
+    #[serde(default = "wfs::gap_direction_deg")]
+    pub gap_direction_deg: f64,
+    /// Outer-race diameter the spring wraps, mm; default: the ball bearing's outer diameter.
+    pub race_diameter_mm: Option<f64>,
+    /// Housing springs at the crests (Fig. 46), N/m.
+    #[serde(default = "wfs::housing_k_n_per_m")]
+    pub housing_k_n_per_m: f64,
+    /// A rigid housing: its contacts get the race contacts' penalty stiffness.
+    #[serde(default)]
+    pub housing_rigid: bool,
+    /// Penalty stiffness of a race contact, N/m; default 2e7 (Table 6).
+    #[serde(default = "wfs::contact_k_n_per_m")]
+    pub contact_k_n_per_m: f64,
+    /// Damping of a closed contact, N·s/m.
+    #[serde(default)]
+    pub contact_damping_ns_per_m: f64,
+    /// Stiffness-proportional damping of the strip α_K, s.
+    #[serde(default)]
+    pub alpha_k_s: f64,
+    /// μ_w, the spring's friction at the race and the housing (dynamic).
+    #[serde(default)]
+    pub mu_dynamic: f64,
+    /// Static coefficient; default equal to `mu_dynamic` (section 4.5).
+    pub mu_static: Option<f64>,
+    #[serde(default = "default_epsilon_f")]
+    pub epsilon_f_s_per_m: f64,
+    #[serde(default = "wfs::delta_f_s_per_m")]
+    pub delta_f_s_per_m: f64,
+    /// `guyan` (contact nodes only, eqs. 65–70) or `full` (the reference).
+    #[serde(default)]
+    pub reduction: ReductionSpec,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ReductionSpec {
+    #[default]
+    Guyan,
+    Full,
+}
+
+/// Table 6's values, the defaults of a wavy spring.
+mod wfs {
+    pub fn n_bumps() -> usize {
+        12
+    }
+    pub fn thickness_mm() -> f64 {
+        0.5
+    }
+    pub fn width_mm() -> f64 {
+        16.0
+    }
+    pub fn e_pa() -> f64 {
+        2e11
+    }
+    pub fn nu() -> f64 {
+        0.3
+    }
+    pub fn density_kg_m3() -> f64 {
+        7800.0
+    }
+    pub fn element_lengths_mm() -> Vec<f64> {
+        vec![9.87, 3.25, 3.25, 9.87, 3.25, 3.25]
+    }
+    pub fn element_angles_deg() -> Vec<f64> {
+        vec![25.0, 14.0, -14.0, -25.0, 0.0, 0.0]
+    }
+    pub fn arc_deg() -> f64 {
+        310.0
+    }
+    pub fn gap_direction_deg() -> f64 {
+        90.0
+    }
+    pub fn housing_k_n_per_m() -> f64 {
+        5e8
+    }
+    pub fn contact_k_n_per_m() -> f64 {
+        2e7
+    }
+    pub fn delta_f_s_per_m() -> f64 {
+        1.0
+    }
 }
 
 fn default_rings() -> f64 {

@@ -12,6 +12,7 @@ mod sfd_coefficients;
 mod simulate;
 mod study;
 mod thermal_network;
+mod wfs_static;
 
 use std::path::PathBuf;
 
@@ -55,6 +56,8 @@ pub enum Command {
     SfdCoefficients(sfd_coefficients::Args),
     /// Write the illustrative (synthetic) O-ring data sets.
     OringSynthetic(fit_oring::SyntheticArgs),
+    /// A case's wavy friction spring alone under a static load on its race (Figs. 46–47).
+    WfsStatic(wfs_static::Args),
 }
 
 /// Bad command-line input (exit status 2).
@@ -95,6 +98,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::FitOring(a) => fit_oring::run(a),
         Command::SfdCoefficients(a) => sfd_coefficients::run(a),
         Command::OringSynthetic(a) => fit_oring::synthetic(a),
+        Command::WfsStatic(a) => wfs_static::run(a),
     }
 }
 

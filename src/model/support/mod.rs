@@ -8,6 +8,7 @@
 mod linear_mount;
 mod oring;
 mod sfd;
+pub mod wavy_spring;
 
 pub use linear_mount::LinearMount;
 pub use oring::OringMount;
@@ -102,6 +103,8 @@ pub enum Support {
     Oring(OringMount),
     /// Race in a centre-grooved squeeze-film damper on a squirrel cage (chapter III).
     Sfd(SqueezeFilmDamper),
+    /// Race in a wavy friction spring (chapter IV).
+    WavySpring(wavy_spring::WavySpring),
 }
 
 impl Support {
@@ -110,6 +113,7 @@ impl Support {
             Support::Fixed(m) | Support::Spring(m) => m,
             Support::Oring(m) => m,
             Support::Sfd(m) => m,
+            Support::WavySpring(m) => m,
         }
     }
     pub fn kind(&self) -> &'static str {
@@ -118,6 +122,7 @@ impl Support {
             Support::Spring(_) => "spring",
             Support::Oring(_) => "oring",
             Support::Sfd(_) => "sfd",
+            Support::WavySpring(_) => "wavy_spring",
         }
     }
 }
@@ -137,6 +142,7 @@ impl SupportLaw for Support {
             Support::Fixed(m) | Support::Spring(m) => m.evaluate(u, v, x, dx),
             Support::Oring(m) => m.evaluate(u, v, x, dx),
             Support::Sfd(m) => m.evaluate(u, v, x, dx),
+            Support::WavySpring(m) => m.evaluate(u, v, x, dx),
         }
     }
     fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64 {

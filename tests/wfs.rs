@@ -1,0 +1,79 @@
+//! The wavy friction spring support (chapter IV) through the CLI: the static
+//! check, bad input, and a short drop.
+
+use std::process::Command;
+
+fn catcher() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_catcher"))
+}
+
+const CASE: &str = "studies/cases/ball-wfs-mu035.toml";
+
+#[test]
+fn wfs_static_prints_the_geometry_and_a_balanced_solution() {
+    let out = catcher().args(["wfs-static", CASE, "--load-n", "500", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &v[0];
+    assert_eq!(s["geometry"]["nodes"].as_array().unwrap().len(), 73);
+    assert_eq!(s["geometry"]["elements"].as_array().unwrap().len(), 72);
+    assert_eq!(s["node_displacements_m"].as_array().unwrap().len(), 73);
+    // The race contacts carry the load: their normal forces, resolved, balance 500 N downwards.
+    let nodes = s["geometry"]["nodes"].as_array().unwrap();
+    let race_nodes = s["geometry"]["race_nodes"].as_array().unwrap();
+    let forces = s["race_contact_forces_n"].as_array().unwrap();
+    let mut net = [0.0, 0.0];
+    for (n, f) in race_nodes.iter().zip(forces) {
+        let p = &nodes[n.as_u64().unwrap() as usize];
+        let (y, z) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        let r = y.hypot(z);
+        net[0] += f.as_f64().unwrap() * y / r;
+        net[1] += f.as_f64().unwrap() * z / r;
+    }
+    assert!((net[1] + 500.0).abs() < 1e-3 && net[0].abs() < 1e-3, "{net:?}");
+    let k = s["radial_stiffness_n_per_m"].as_f64().unwrap();
+    let bump = s["bump_foil_stiffness_per_bump_n_per_m"].as_f64().unwrap();
+    assert!(k > bump && k < 20.0 * bump, "{k} vs one bump {bump}");
+    // Text form names the housing bore the geometry implies.
+    let out = catcher().args(["wfs-static", CASE, "--load-n", "500"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("housing bore radius 67.957 mm"));
+}
+
+#[test]
+fn bad_wavy_spring_input_is_named() {
+    for (set, needle) in [
+        ("bearing.support.n_bumps=0", "support.n_bumps: must be in [1, 200]"),
+        ("bearing.support.arc_deg=360", "support.arc_deg: must be in (0, 360)"),
+        ("bearing.support.thickness_mm=0", "support.thickness_mm: must be > 0"),
+        ("bearing.support.element_lengths_mm=[9.87, 3.25]", "needs the six elements of a bump"),
+        ("bearing.support.element_lengths_mm=[9.87, 3.25, 3.25, 8.0, 3.25, 3.25]", "must return to its base"),
+        ("bearing.support.n_bumps=40", "support.n_bumps: 40 bumps of pitch"),
+        ("bearing.support.mu_dynamic=-0.1", "support.mu_dynamic: must be in [0, 10]"),
+        ("bearing.support.reduction=\"modal\"", "reduction"),
+    ] {
+        let out = catcher().args(["wfs-static", CASE, "--load-n", "100", "--set", set]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{set}: {err}");
+        assert!(err.contains(needle), "{set}: {err}");
+    }
+    let out = catcher().args(["wfs-static", "studies/cases/ball-fixed-mu035.toml", "--load-n", "100"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no bearing has a `wavy_spring` support"));
+}
+
+/// A short drop on the spring completes, and the race moves on the spring
+/// (its sag under its own weight before the rotor lands is the spring's).
+#[test]
+fn a_drop_on_the_wavy_spring_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = catcher().args(["simulate", CASE, "--quiet", "--set", "drop.duration_s=0.004", "--out"]).arg(dir.path()).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "completed");
+    let history = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
+    let header: Vec<&str> = history.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "left_race_z_m").unwrap();
+    let last: Vec<&str> = history.lines().last().unwrap().split(',').collect();
+    let sag: f64 = last[col].parse().unwrap();
+    assert!(sag < -1e-6 && sag > -5e-5, "race z {sag} m");
+}
