@@ -77,3 +77,19 @@ fn a_drop_on_the_wavy_spring_runs() {
     let sag: f64 = last[col].parse().unwrap();
     assert!(sag < -1e-6 && sag > -5e-5, "race z {sag} m");
 }
+
+/// Section 4.5 takes μ_s = μ_d: a case that leaves `mu_static` out gets it,
+/// and a study varying `mu_dynamic` moves both.
+#[test]
+fn mu_static_left_out_follows_mu_dynamic() {
+    use catcher::model::bearing::AuxBearing;
+    let load = |sets: &[&str]| {
+        let o: Vec<catcher::case::Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
+        let c = catcher::case::load(std::path::Path::new(CASE), &o).unwrap();
+        let AuxBearing::Ball(b) = &c.model.bearings[0] else { panic!("ball case") };
+        (b.shaft.friction.mu_static, b.shaft.friction.mu_dynamic)
+    };
+    assert_eq!(load(&[]), (0.35, 0.35));
+    assert_eq!(load(&["bearing.friction.mu_dynamic=0.4"]), (0.4, 0.4));
+    assert_eq!(load(&["bearing.friction.mu_static=0.5"]), (0.5, 0.35));
+}

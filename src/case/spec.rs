@@ -394,7 +394,9 @@ pub struct RingSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrictionSpec {
-    pub mu_static: f64,
+    /// Static coefficient μ_s; default μ_d (no Stribeck peak, as section 4.5 takes it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu_static: Option<f64>,
     pub mu_dynamic: f64,
     /// ε_f, s/m; default 1e4 (Fig. 8).
     #[serde(default = "default_epsilon_f")]

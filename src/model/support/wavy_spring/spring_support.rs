@@ -61,6 +61,8 @@ pub struct WavySpring {
     pub mass: DMatrix<f64>,
     /// Inverse of its mass matrix.
     pub mass_inverse: DMatrix<f64>,
+    /// `M⁻¹ K`.
+    pub mass_inverse_stiffness: DMatrix<f64>,
     /// Stiffness-proportional structural damping α_K, s.
     pub alpha_k: f64,
     pub race_contacts: Vec<NodeContact>,
@@ -121,6 +123,7 @@ impl WavySpring {
             housing_contacts: housing_nodes.iter().map(|&n| contact(n)).collect(),
             geometry,
             reduction,
+            mass_inverse_stiffness: &mass_inverse * &stiffness,
             stiffness,
             mass,
             mass_inverse,
@@ -192,7 +195,8 @@ impl SupportLaw for WavySpring {
     fn state_scales(&self, scale: &mut [f64]) {
         let n = self.n_dof();
         for i in 0..n {
-            let s = if self.rotation[i] { 1e-3 } else { 1e-5 };
+            // The strip's µm ringing does not set the drop's accuracy (docs/validation.md).
+            let s = if self.rotation[i] { 1e-2 } else { 1e-4 };
             scale[i] = s;
             scale[n + i] = 100.0 * s;
         }
@@ -200,32 +204,43 @@ impl SupportLaw for WavySpring {
     fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> SupportReaction {
         let n = self.n_dof();
         let (q, qd) = x.split_at(n);
-        let mut f = DVector::zeros(n);
-        // −K (q + α_K q̇)
-        for i in 0..n {
-            let mut s = 0.0;
-            for j in 0..n {
-                s += self.stiffness[(i, j)] * (q[j] + self.alpha_k * qd[j]);
-            }
-            f[i] = -s;
-        }
-        let (race, housing) = self.contact_forces(u, v, x);
+        let (rates, accelerations) = dx.split_at_mut(n);
+        rates.copy_from_slice(qd);
+        // q̈ = −M⁻¹K (q + α_K q̇) + M⁻¹ f_contact; the contact forces act on a few
+        // nodes, so their part is a sum of M⁻¹'s columns.
+        let w = DVector::from_iterator(n, q.iter().zip(qd).map(|(a, b)| a + self.alpha_k * b));
+        let mut acc = nalgebra::DVectorViewMut::from_slice(accelerations, n);
+        acc.gemv(-1.0, &self.mass_inverse_stiffness, &w, 0.0);
         let mut on_race = [0.0; 2];
-        for (c, cf) in self.race_contacts.iter().zip(&race) {
+        let push_column = |dof: usize, force: f64, acc: &mut nalgebra::DVectorViewMut<f64>| {
+            if force != 0.0 {
+                acc.axpy(force, &self.mass_inverse.column(dof), 1.0);
+            }
+        };
+        for c in &self.race_contacts {
+            let (d, dd, slip) = self.race_gap(c, u, v, q, qd);
+            let normal = self.push(self.race_contact_stiffness, d, dd);
+            if normal == 0.0 {
+                continue;
+            }
+            let friction = self.friction.coefficient(slip) * normal;
             for k in 0..2 {
-                let force = cf.normal * c.normal[k] + cf.friction * c.tangent[k];
-                f[c.dofs[k]] += force;
+                let force = normal * c.normal[k] + friction * c.tangent[k];
+                push_column(c.dofs[k], force, &mut acc);
                 on_race[k] -= force;
             }
         }
-        for (c, cf) in self.housing_contacts.iter().zip(&housing) {
+        for c in &self.housing_contacts {
+            let (d, dd, slip) = self.housing_gap(c, q, qd);
+            let normal = self.push(self.housing_stiffness, d, dd);
+            if normal == 0.0 {
+                continue;
+            }
+            let friction = -self.friction.coefficient(slip) * normal;
             for k in 0..2 {
-                f[c.dofs[k]] += -cf.normal * c.normal[k] + cf.friction * c.tangent[k];
+                push_column(c.dofs[k], -normal * c.normal[k] + friction * c.tangent[k], &mut acc);
             }
         }
-        let a = &self.mass_inverse * f;
-        dx[..n].copy_from_slice(qd);
-        dx[n..2 * n].copy_from_slice(a.as_slice());
         SupportReaction::force(on_race)
     }
     /// Strain energy of the strip plus that of the closed contacts' springs.
