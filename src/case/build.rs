@@ -187,9 +187,10 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
 }
 
 fn build_friction(fr: &FrictionSpec, f: &dyn Fn(&str) -> String) -> Result<StribeckFriction, CaseError> {
+    let mu_dynamic = in_range(&f("friction.mu_dynamic"), fr.mu_dynamic, 0.0, 10.0)?;
     Ok(StribeckFriction {
-        mu_static: in_range(&f("friction.mu_static"), fr.mu_static.unwrap_or(fr.mu_dynamic), 0.0, 10.0)?,
-        mu_dynamic: in_range(&f("friction.mu_dynamic"), fr.mu_dynamic, 0.0, 10.0)?,
+        mu_static: fr.mu_static.map_or(Ok(mu_dynamic), |m| in_range(&f("friction.mu_static"), m, 0.0, 10.0))?,
+        mu_dynamic,
         epsilon_f: positive(&f("friction.epsilon_f_s_per_m"), fr.epsilon_f_s_per_m)?,
         delta_f: non_negative(&f("friction.delta_f_s_per_m"), fr.delta_f_s_per_m)?,
     })
