@@ -201,4 +201,41 @@ mod tests {
         let back = &red.transformation * &reduced;
         assert!((&back - &full).amax() < 1e-8 * scale);
     }
+
+    /// One arch of a Table 6 bump (local nodes 1–5) on a pin and a roller,
+    /// loaded at its crest: statically determinate, so Castigliano's theorem
+    /// gives the crest deflection in closed form, `δ = Σ ∫ (M²/(E I') + N²/(E A)) ds / P`
+    /// with M = (P/2) x (x the horizontal distance to the nearer support) and
+    /// N = −(P/2) sin α along each element. The FE must agree to 1e-9.
+    #[test]
+    fn a_bump_arch_under_a_crest_load_matches_castigliano() {
+        let g = WavySpringGeometry::table6();
+        let s = g.section;
+        let p = g.bump_profile();
+        let arch: Vec<[f64; 2]> = p[..5].to_vec();
+        let st = SpringStructure::from_nodes(arch.clone(), (0..4).map(|i| (i, i + 1)).collect(), &s);
+        let load = 10.0;
+        let mut f = DVector::zeros(st.n_dof());
+        f[3 * 2 + 1] = -load;
+        // Pin at node 0 (x, y), roller at node 4 (y).
+        let u = solve_static(&st.stiffness, &f, &[0, 1, 3 * 4 + 1]).unwrap();
+        let fe = -u[3 * 2 + 1];
+        let (ei, ea) = (s.bending_rigidity(), s.youngs_modulus * s.width * s.thickness);
+        let span = arch[4][0];
+        let mut delta = 0.0;
+        for k in 0..4 {
+            let (a, b) = (arch[k], arch[k + 1]);
+            let l = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let (c, sn) = ((b[0] - a[0]) / l, (b[1] - a[1]) / l);
+            // Distance to the nearer support, linear along the element (the crest splits the arch).
+            let (x0, dx) = if a[0] < 0.5 * span { (a[0], c) } else { (span - a[0], -c) };
+            let m2 = (load / 2.0).powi(2) * (x0 * x0 * l + x0 * dx * l * l + dx * dx * l.powi(3) / 3.0);
+            let n2 = (load / 2.0 * sn).powi(2) * l;
+            delta += (m2 / ei + n2 / ea) / load;
+        }
+        assert!((fe / delta - 1.0).abs() < 1e-9, "FE {fe:.6e} m vs Castigliano {delta:.6e} m");
+        // And the arch's stiffness is of the order of Walowit–Anno's bump (1.24e5 N/m).
+        let k = load / fe;
+        assert!(k > 3e4 && k < 5e5, "{k:.3e} N/m");
+    }
 }
