@@ -236,6 +236,7 @@ mod tests {
         assert!((fe / delta - 1.0).abs() < 1e-9, "FE {fe:.6e} m vs Castigliano {delta:.6e} m");
         // And the arch's stiffness is of the order of Walowit–Anno's bump (1.24e5 N/m).
         let k = load / fe;
+        eprintln!("bump arch crest stiffness {k:.3e} N/m");
         assert!(k > 3e4 && k < 5e5, "{k:.3e} N/m");
     }
 }
