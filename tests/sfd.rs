@@ -9,6 +9,8 @@ use std::process::Command;
 use catcher::case::{BuiltCase, Override, load};
 use catcher::sim::{DropSystem, StepObserver, simulate_drop};
 
+mod common;
+
 fn catcher() -> Command {
     Command::new(env!("CARGO_BIN_EXE_catcher"))
 }
@@ -219,11 +221,7 @@ fn the_damper_lowers_the_sustained_force_below_the_cage_alone() {
 /// 6 × 4 grid (same variables, same judgement) with a third of its drops.
 #[test]
 fn the_optimiser_finds_the_grids_best_damper_with_a_third_of_the_drops() {
-    use catcher::study::aggregate::{Senses, designs};
-    use catcher::study::spec::StudySpec;
-    use catcher::study::store::{Store, blocking};
     let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("s.db");
     let case = std::fs::canonicalize("studies/cases/ball-sfd-mu035.toml").unwrap();
     let text = std::fs::read_to_string("studies/sfd-optimize.toml")
         .unwrap()
@@ -232,39 +230,7 @@ fn the_optimiser_finds_the_grids_best_damper_with_a_third_of_the_drops() {
         .replace("budget = 12", "budget = 8");
     let grid = text.replace("name = \"sfd-optimize\"", "name = \"sfd-grid\"").replace("max = 0.381\n", "max = 0.381\nlevels = 6\n").replace("max = 40.0\n", "max = 40.0\nlevels = 4\n");
     let grid = &grid[..grid.find("[optimizer]").unwrap()];
-    std::fs::write(dir.path().join("grid.toml"), grid).unwrap();
-    std::fs::write(dir.path().join("opt.toml"), &text).unwrap();
-    let out = catcher().args(["study", "run", "--quiet"]).arg(dir.path().join("grid.toml")).arg("--db").arg(&db).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let out = catcher()
-        .args(["study", "optimize", "--quiet"])
-        .arg(dir.path().join("opt.toml"))
-        .arg("--db")
-        .arg(&db)
-        .arg("--out")
-        .arg(dir.path().join("opt"))
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let stored = |name: &str| {
-        let (spec, runs) = blocking(async {
-            let store = Store::open_existing(&db).await.unwrap();
-            let s = store.study(name).await.unwrap();
-            (s.spec_toml.clone(), store.runs(s.id).await.unwrap())
-        });
-        let n_runs = runs.len();
-        let spec = StudySpec::parse(&spec, name).unwrap();
-        let (goals, limits) = (spec.goals().unwrap(), spec.limits().unwrap());
-        let best = designs(&runs, spec.aggregate.robust, &Senses::new(&goals, &limits), &limits)
-            .into_iter()
-            .filter(|d| d.feasible)
-            .map(|d| (d.parameters.0.iter().map(|p| p.1).collect::<Vec<f64>>(), d.metrics.get(goals[0].metric).unwrap()))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .expect("a feasible design");
-        (n_runs, best)
-    };
-    let (grid_runs, (g, g_life)) = stored("sfd-grid");
-    let (opt_runs, (o, o_life)) = stored("sfd-optimize");
+    let [(grid_runs, g, g_life), (opt_runs, o, o_life)] = common::grid_then_optimizer(dir.path(), grid, &text, ["sfd-grid", "sfd-optimize"]);
     eprintln!("grid {grid_runs} runs, best {g:?} {g_life:.4e}; optimiser {opt_runs} runs, best {o:?} {o_life:.4e}");
     assert_eq!(grid_runs, 48);
     assert!(opt_runs * 3 <= grid_runs, "{opt_runs} optimiser runs for {grid_runs} grid runs");

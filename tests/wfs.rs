@@ -3,6 +3,8 @@
 
 use std::process::Command;
 
+mod common;
+
 fn catcher() -> Command {
     Command::new(env!("CARGO_BIN_EXE_catcher"))
 }
@@ -101,11 +103,7 @@ fn mu_static_left_out_follows_mu_dynamic() {
 /// whirl is gone, so μ_w itself is not pinned.
 #[test]
 fn the_optimiser_finds_the_grids_best_spring_with_a_third_of_the_drops() {
-    use catcher::study::aggregate::{Senses, designs};
-    use catcher::study::spec::StudySpec;
-    use catcher::study::store::{Store, blocking};
     let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("s.db");
     let case = std::fs::canonicalize(CASE).unwrap();
     let text = std::fs::read_to_string("studies/wfs-optimize.toml")
         .unwrap()
@@ -114,39 +112,7 @@ fn the_optimiser_finds_the_grids_best_spring_with_a_third_of_the_drops() {
         .replace("budget = 12", "budget = 8");
     let grid = text.replace("name = \"wfs-optimize\"", "name = \"wfs-grid\"").replace("max = 0.4\n", "max = 0.4\nlevels = 5\n").replace("max = 1.5\n", "max = 1.5\nlevels = 5\n");
     let grid = &grid[..grid.find("[optimizer]").unwrap()];
-    std::fs::write(dir.path().join("grid.toml"), grid).unwrap();
-    std::fs::write(dir.path().join("opt.toml"), &text).unwrap();
-    let out = catcher().args(["study", "run", "--quiet"]).arg(dir.path().join("grid.toml")).arg("--db").arg(&db).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let out = catcher()
-        .args(["study", "optimize", "--quiet"])
-        .arg(dir.path().join("opt.toml"))
-        .arg("--db")
-        .arg(&db)
-        .arg("--out")
-        .arg(dir.path().join("opt"))
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let stored = |name: &str| {
-        let (spec, runs) = blocking(async {
-            let store = Store::open_existing(&db).await.unwrap();
-            let s = store.study(name).await.unwrap();
-            (s.spec_toml.clone(), store.runs(s.id).await.unwrap())
-        });
-        let n_runs = runs.len();
-        let spec = StudySpec::parse(&spec, name).unwrap();
-        let (goals, limits) = (spec.goals().unwrap(), spec.limits().unwrap());
-        let best = designs(&runs, spec.aggregate.robust, &Senses::new(&goals, &limits), &limits)
-            .into_iter()
-            .filter(|d| d.feasible)
-            .map(|d| (d.parameters.0.iter().map(|p| p.1).collect::<Vec<f64>>(), d.metrics.get(goals[0].metric).unwrap()))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .expect("a feasible design");
-        (n_runs, best)
-    };
-    let (grid_runs, (g, g_life)) = stored("wfs-grid");
-    let (opt_runs, (o, o_life)) = stored("wfs-optimize");
+    let [(grid_runs, g, g_life), (opt_runs, o, o_life)] = common::grid_then_optimizer(dir.path(), grid, &text, ["wfs-grid", "wfs-optimize"]);
     eprintln!("grid {grid_runs} runs, best {g:?} {g_life:.4e}; optimiser {opt_runs} runs, best {o:?} {o_life:.4e}");
     assert_eq!(grid_runs, 50);
     assert!(opt_runs * 3 <= grid_runs, "{opt_runs} optimiser runs for {grid_runs} grid runs");

@@ -8,6 +8,7 @@ use catcher::study::store::{Store, blocking};
 
 /// Waits until study `name` in `db` has at least `runs` runs done, asserting
 /// that `child` is still running (so it can be killed mid-way).
+#[allow(dead_code)]
 pub fn wait_for_done_runs(child: &mut Child, db: &Path, name: &str, runs: i64) {
     let started = Instant::now();
     loop {
@@ -26,4 +27,38 @@ pub fn wait_for_done_runs(child: &mut Child, db: &Path, name: &str, runs: i64) {
         assert!(child.try_wait().unwrap().is_none(), "'{name}' finished before it could be killed");
         assert!(started.elapsed() < Duration::from_secs(120), "'{name}' made no progress");
     }
+}
+
+/// Runs the study `grid` (TOML text) and then `catcher study optimize` on
+/// `optimize` (its `[optimizer]` twin) into one store in `dir`. Returns, for
+/// the study named `names[0]` and then `names[1]`, the number of runs and
+/// the best feasible design (its parameters and its first objective).
+#[allow(dead_code)]
+pub fn grid_then_optimizer(dir: &Path, grid: &str, optimize: &str, names: [&str; 2]) -> [(usize, Vec<f64>, f64); 2] {
+    use catcher::study::aggregate::{Senses, designs};
+    use catcher::study::spec::StudySpec;
+    let catcher = || std::process::Command::new(env!("CARGO_BIN_EXE_catcher"));
+    let db = dir.join("s.db");
+    std::fs::write(dir.join("grid.toml"), grid).unwrap();
+    std::fs::write(dir.join("opt.toml"), optimize).unwrap();
+    let out = catcher().args(["study", "run", "--quiet"]).arg(dir.join("grid.toml")).arg("--db").arg(&db).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = catcher().args(["study", "optimize", "--quiet"]).arg(dir.join("opt.toml")).arg("--db").arg(&db).arg("--out").arg(dir.join("opt")).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    names.map(|name| {
+        let (spec, runs) = blocking(async {
+            let store = Store::open_existing(&db).await.unwrap();
+            let s = store.study(name).await.unwrap();
+            (s.spec_toml.clone(), store.runs(s.id).await.unwrap())
+        });
+        let spec = StudySpec::parse(&spec, name).unwrap();
+        let (goals, limits) = (spec.goals().unwrap(), spec.limits().unwrap());
+        let (parameters, best) = designs(&runs, spec.aggregate.robust, &Senses::new(&goals, &limits), &limits)
+            .into_iter()
+            .filter(|d| d.feasible)
+            .map(|d| (d.parameters.0.iter().map(|p| p.1).collect::<Vec<f64>>(), d.metrics.get(goals[0].metric).unwrap()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("a feasible design");
+        (runs.len(), parameters, best)
+    })
 }
