@@ -119,3 +119,21 @@ fn the_optimiser_finds_the_grids_best_spring_with_a_third_of_the_drops() {
     assert!((o[1] - g[1]).abs() <= 0.25 + 1e-9, "thickness: optimiser {o:?} vs grid {g:?}");
     assert!(o_life >= 0.95 * g_life, "optimiser {o_life} vs grid {g_life}");
 }
+
+/// The strip is the outer race's thermal path to the housing: R_WFS along the
+/// strip, in series with R_e, printed by `catcher thermal-network`.
+#[test]
+fn the_spring_is_a_thermal_resistance_between_race_and_housing() {
+    use catcher::model::bearing::AuxBearing;
+    let c = catcher::case::load(std::path::Path::new(CASE), &[]).unwrap();
+    let AuxBearing::Ball(b) = &c.model.bearings[0] else { panic!("ball case") };
+    let g = &b.thermal.as_ref().expect("thermal network").geometry;
+    let r = g.support_resistance.expect("R_WFS");
+    // 23 paths of 3.25 + 9.87 + 3.25 mm of a 16 mm × 0.5 mm strip.
+    let expected = 16.37e-3 / (g.k_steel * 16e-3 * 0.5e-3 * 23.0);
+    assert_eq!(r.symbol, "R_WFS");
+    assert!((r.value_k_per_w / expected - 1.0).abs() < 1e-9, "{} vs {expected}", r.value_k_per_w);
+    let out = catcher().args(["thermal-network", CASE]).output().unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("R_WFS"));
+}

@@ -4,7 +4,7 @@
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::{AuxBearing, BallBearing, DragTorque, FatigueSettings, RingBearing};
 use crate::model::component::Component;
-use crate::model::thermal::{BearingThermal, ThermalGeometry};
+use crate::model::thermal::{BearingThermal, SupportResistance, ThermalGeometry};
 use crate::model::contact::{LineContact, PointContact, ShaftRaceContact, StribeckFriction};
 use crate::model::material::Material;
 use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor, TimoshenkoElement};
@@ -427,6 +427,7 @@ fn build_ball(
         let shaft_l = positive(&f("thermal.shaft_length_mm"), th.shaft_length_mm)? * MM;
         let cp = positive(&f("thermal.specific_heat_j_per_kg_k"), th.specific_heat_j_per_kg_k)?;
         let rho = material.density;
+        let k_steel = positive(&f("thermal.k_steel_w_per_m_k"), th.k_steel_w_per_m_k)?;
         let capacities = [
             rho * pi * (bore / 2.0).powi(2) * shaft_l * cp,
             inner_race_mass * cp,
@@ -445,7 +446,7 @@ fn build_ball(
             ball_radius: d / 2.0,
             n_balls: g.n_balls,
             shaft_length: shaft_l,
-            k_steel: positive(&f("thermal.k_steel_w_per_m_k"), th.k_steel_w_per_m_k)?,
+            k_steel,
             k_lubricant: positive(&f("thermal.k_lubricant_w_per_m_k"), th.k_lubricant_w_per_m_k)?,
             h_housing: positive(&f("thermal.h_housing_w_per_m2_k"), th.h_housing_w_per_m2_k)?,
             h_shaft: positive(&f("thermal.h_shaft_w_per_m2_k"), th.h_shaft_w_per_m2_k)?,
@@ -454,8 +455,19 @@ fn build_ball(
             expansion: non_negative(&f("thermal.expansion_per_k"), th.expansion_per_k)?,
             poisson: material.poisson_ratio,
             support_resistance: match &b.support {
-                SupportSpec::Sfd(sfd) => super::damper::film_thermal_resistance(sfd, &f)?,
-                _ => 0.0,
+                SupportSpec::Sfd(sfd) => Some(SupportResistance {
+                    symbol: "R_SFD",
+                    between: "outer race – housing, through the squeeze film, in series with R_e",
+                    formula: "eq. (56) with lands and groove in parallel: 1 / Σ_zones 2π k_oil L_z / ln((r + c_z)/r)",
+                    value_k_per_w: super::damper::film_thermal_resistance(sfd, &f)?,
+                }),
+                SupportSpec::WavySpring(w) => Some(SupportResistance {
+                    symbol: "R_WFS",
+                    between: "outer race – housing, along the wavy spring's strip, in series with R_e",
+                    formula: "L_path / (k b t (2n − 1)), L_path = L5 + L4 + L3 (race contact to the crests either side)",
+                    value_k_per_w: super::wavy_spring::strip_thermal_resistance(w, k_steel),
+                }),
+                _ => None,
             },
         }))
     } else {

@@ -106,3 +106,18 @@ pub fn wavy_spring(s: &WavySpringSpec, f: &dyn Fn(&str) -> String, race_diameter
 fn in_unit(field: &str, v: f64, invalid: &dyn Fn(&str, String) -> CaseError) -> Result<f64, CaseError> {
     if v.is_finite() && (0.0..=10.0).contains(&v) { Ok(v) } else { Err(invalid(field, format!("must be in [0, 10], got {v}"))) }
 }
+
+/// Thermal resistance of the strip between the outer race and the housing,
+/// K/W: each race contact (local node 6) conducts along the strip to the
+/// crests on either side (local node 3 of its bump and of the next), a path
+/// of L5 + L4 + L3 (= L6 + L1 + L2 for Table 6's symmetric bump) with
+/// cross-section b·t; the last race contact has no next crest, so 2n − 1
+/// paths in parallel. Contact resistances and the air around the strip are
+/// left out: contact resistance would raise it, conduction and convection
+/// through the air would lower it (docs/assumptions.md).
+pub fn strip_thermal_resistance(s: &WavySpringSpec, k_steel: f64) -> f64 {
+    let l = &s.element_lengths_mm;
+    let path = if l.len() == 6 { (l[4] + l[3] + l[2]) * MM } else { f64::NAN };
+    let paths = (2 * s.n_bumps).saturating_sub(1).max(1) as f64;
+    path / (k_steel * s.width_mm * MM * s.thickness_mm * MM * paths)
+}

@@ -59,8 +59,18 @@ pub struct ThermalGeometry {
     pub expansion: f64,
     pub poisson: f64,
     /// Resistance of the race's support between the outer race and the
-    /// housing, K/W, in series with R_e (a squeeze film's eq. 56; 0 for a fit).
-    pub support_resistance: f64,
+    /// housing, in series with R_e (a squeeze film's eq. 56, a wavy spring's
+    /// strip; none for a fit).
+    pub support_resistance: Option<SupportResistance>,
+}
+
+/// A support's thermal resistance, with what `catcher thermal-network` prints of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportResistance {
+    pub symbol: &'static str,
+    pub between: &'static str,
+    pub formula: &'static str,
+    pub value_k_per_w: f64,
 }
 
 /// The assembled network.
@@ -126,19 +136,15 @@ impl BearingThermal {
             Resistance { symbol: "R_h", between: "housing – ambient", formula: "R_hr ∥ R_ha", value_k_per_w: r_h },
             Resistance { symbol: "R_sa", between: "shaft – ambient", formula: "L_s/(k π r_s²) + 1/(h_s π r_s²)", value_k_per_w: r_sa },
         ];
-        if g.support_resistance > 0.0 {
-            resistances.push(Resistance {
-                symbol: "R_SFD",
-                between: "outer race – housing, through the squeeze film, in series with R_e",
-                formula: "eq. (56) with lands and groove in parallel: 1 / Σ_zones 2π k_oil L_z / ln((r + c_z)/r)",
-                value_k_per_w: g.support_resistance,
-            });
+        if let Some(r) = g.support_resistance {
+            resistances.push(Resistance { symbol: r.symbol, between: r.between, formula: r.formula, value_k_per_w: r.value_k_per_w });
         }
+        let r_support = g.support_resistance.map_or(0.0, |r| r.value_k_per_w);
         let links = vec![
             (Node::Shaft, Node::InnerRace, 1.0 / (r_i + r_s)),
             (Node::InnerRace, Node::Balls, 1.0 / r_2),
             (Node::Balls, Node::OuterRace, 1.0 / r_1),
-            (Node::OuterRace, Node::Housing, 1.0 / (r_e + g.support_resistance)),
+            (Node::OuterRace, Node::Housing, 1.0 / (r_e + r_support)),
         ];
         let mut to_ambient = [0.0; 5];
         to_ambient[Node::Shaft as usize] = 1.0 / r_sa;
@@ -224,7 +230,7 @@ pub(crate) mod tests {
             specific_heat: 460.0,
             expansion: 11.7e-6,
             poisson: 0.3,
-            support_resistance: 0.0,
+            support_resistance: None,
         }
     }
 

@@ -2,4 +2,4 @@
 
 mod bearing_network;
 
-pub use bearing_network::{BearingThermal, NODE_NAMES, Node, Resistance, ThermalGeometry};
+pub use bearing_network::{BearingThermal, NODE_NAMES, Node, Resistance, SupportResistance, ThermalGeometry};
