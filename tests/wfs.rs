@@ -137,3 +137,23 @@ fn the_spring_is_a_thermal_resistance_between_race_and_housing() {
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("R_WFS"));
 }
+
+/// The text's own check (Figs. 46–47): a load on the spring at node 42.
+#[test]
+fn wfs_static_loads_node_42_as_the_text_does() {
+    let out = catcher().args(["wfs-static", CASE, "--load-n", "50", "--at-node", "42", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let d = |n: usize| {
+        let p = &v[0]["node_displacements_m"][n - 1];
+        p[0].as_f64().unwrap().hypot(p[1].as_f64().unwrap())
+    };
+    assert_eq!(v[0]["at_node"], 42);
+    assert!(d(42) > 3.0 * d(72), "node 42 {} m, node 72 {} m", d(42), d(72));
+    assert!(v[0]["race_contact_forces_n"].as_array().unwrap().iter().all(|f| f.as_f64() == Some(0.0)));
+    for bad in ["0", "99"] {
+        let out = catcher().args(["wfs-static", CASE, "--load-n", "50", "--at-node", bad]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "--at-node {bad}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--at-node"));
+    }
+}

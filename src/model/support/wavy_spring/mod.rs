@@ -11,5 +11,5 @@ pub mod structure;
 pub use beam::{BeamElement, StripSection};
 pub use geometry::WavySpringGeometry;
 pub use spring_support::{ContactForce, NodeContact, Reduction, WavySpring};
-pub use statics::{StaticSolution, bump_foil_stiffness, race_load};
+pub use statics::{StaticSolution, bump_foil_stiffness, node_load, race_load};
 pub use structure::{Reduced, SpringStructure, solve_static};

@@ -3,7 +3,9 @@
 //!
 //! Unknowns: every node's (y, z, θ) of the full beam model and the race's
 //! (y, z). Contacts are the drop's penalty springs, compression only, found
-//! by an active-set iteration. Without friction the open ring could turn
+//! by an active-set iteration. Loaded at one of its own nodes (the text's
+//! check) the spring is held by bilateral radial springs at its crests, as
+//! Fig. 46 constrains it. Without friction the open ring could turn
 //! freely round the race, so the crest nearest the load is held
 //! tangentially (as static friction holds it on a real housing).
 
@@ -28,6 +30,19 @@ pub struct StaticSolution {
 
 /// Static equilibrium of the race under `force` (N, on the race) in `spring`.
 pub fn race_load(spring: &WavySpring, force: [f64; 2]) -> Result<StaticSolution, String> {
+    solve(spring, force, None)
+}
+
+/// The spring alone (no race) under `force` at its node `node` (0-based):
+/// the text's check of Figs. 46–47 loads node 42.
+pub fn node_load(spring: &WavySpring, node: usize, force: [f64; 2]) -> Result<StaticSolution, String> {
+    if node >= spring.geometry.nodes().len() {
+        return Err(format!("node {} is not on the spring (1..={})", node + 1, spring.geometry.nodes().len()));
+    }
+    solve(spring, force, Some(node))
+}
+
+fn solve(spring: &WavySpring, force: [f64; 2], at_node: Option<usize>) -> Result<StaticSolution, String> {
     let full = SpringStructure::assemble(&spring.geometry);
     let n = full.n_dof();
     let race = [n, n + 1];
@@ -41,7 +56,7 @@ pub fn race_load(spring: &WavySpring, force: [f64; 2]) -> Result<StaticSolution,
         .max_by(|a, b| (a.normal[0] * dir[0] + a.normal[1] * dir[1]).total_cmp(&(b.normal[0] * dir[0] + b.normal[1] * dir[1])))
         .ok_or("the spring has no crests")?;
     let node_dofs = |node: usize| [NODE_DOFS * node, NODE_DOFS * node + 1];
-    let mut race_active = vec![true; spring.race_contacts.len()];
+    let mut race_active = vec![at_node.is_none(); spring.race_contacts.len()];
     let mut housing_active = vec![true; spring.housing_contacts.len()];
     for iteration in 1..=100 {
         let mut a = DMatrix::zeros(n + 2, n + 2);
@@ -76,8 +91,17 @@ pub fn race_load(spring: &WavySpring, force: [f64; 2]) -> Result<StaticSolution,
         }
         spring_between(Some(node_dofs(held.node)), None, held.tangent, spring.housing_stiffness);
         let mut b = DVector::zeros(n + 2);
-        b[race[0]] = force[0];
-        b[race[1]] = force[1];
+        let loaded = match at_node {
+            None => race,
+            Some(node) => {
+                // No race: its two equations only hold it at zero.
+                a[(race[0], race[0])] += 1.0;
+                a[(race[1], race[1])] += 1.0;
+                node_dofs(node)
+            }
+        };
+        b[loaded[0]] = force[0];
+        b[loaded[1]] = force[1];
         let x = a.lu().solve(&b).ok_or("the loaded spring is not held: its stiffness is singular")?;
         let u = [x[race[0]], x[race[1]]];
         let dot = |p: [f64; 2], e: [f64; 2]| p[0] * e[0] + p[1] * e[1];
@@ -85,14 +109,19 @@ pub fn race_load(spring: &WavySpring, force: [f64; 2]) -> Result<StaticSolution,
             spring.race_contacts.iter().map(|c| dot([u[0] - x[NODE_DOFS * c.node], u[1] - x[NODE_DOFS * c.node + 1]], c.normal)).collect();
         let housing_compression: Vec<f64> =
             spring.housing_contacts.iter().map(|c| dot([x[NODE_DOFS * c.node], x[NODE_DOFS * c.node + 1]], c.normal)).collect();
-        let new_race: Vec<bool> = race_compression.iter().map(|d| *d > 0.0).collect();
-        let new_housing: Vec<bool> = housing_compression.iter().map(|d| *d > 0.0).collect();
+        let new_race: Vec<bool> = race_compression.iter().map(|d| at_node.is_none() && *d > 0.0).collect();
+        // Loaded at a node, the spring is constrained radially at its crests by
+        // springs that pull as well as push (Fig. 46); through the race, they only push.
+        let new_housing: Vec<bool> = housing_compression.iter().map(|d| at_node.is_some() || *d > 0.0).collect();
         if new_race == race_active && new_housing == housing_active {
             return Ok(StaticSolution {
                 race_displacement: u,
                 node_displacements: (0..full.nodes.len()).map(|i| [x[NODE_DOFS * i], x[NODE_DOFS * i + 1], x[NODE_DOFS * i + 2]]).collect(),
-                race_contact_forces: race_compression.iter().map(|d| spring.race_contact_stiffness * d.max(0.0)).collect(),
-                housing_contact_forces: housing_compression.iter().map(|d| spring.housing_stiffness * d.max(0.0)).collect(),
+                race_contact_forces: race_compression.iter().zip(&race_active).map(|(d, on)| if *on { spring.race_contact_stiffness * d.max(0.0) } else { 0.0 }).collect(),
+                housing_contact_forces: housing_compression
+                    .iter()
+                    .map(|d| spring.housing_stiffness * if at_node.is_some() { *d } else { d.max(0.0) })
+                    .collect(),
                 held_node: held.node,
                 iterations: iteration,
             });
@@ -168,5 +197,31 @@ mod tests {
         let e_full = 0.5 * (q_full.transpose() * &full.stiffness * &q_full)[(0, 0)];
         let e_red = 0.5 * (q_r.transpose() * k_red * &q_r)[(0, 0)];
         assert!((e_red / e_full - 1.0).abs() < 1e-6, "{e_red} vs {e_full}");
+    }
+
+    /// The text's check (Figs. 46–47): a radial load at node 42, the crests on
+    /// bilateral radial springs; the loaded node moves most, node 72 near the
+    /// far end far less, and the crest forces balance the load.
+    #[test]
+    fn a_load_at_node_42_is_carried_by_the_housing_springs() {
+        let s = table6(Reduction::Guyan);
+        let node = 41;
+        let p = s.geometry.nodes()[node];
+        let r = p[0].hypot(p[1]);
+        let f = [50.0 * p[0] / r, 50.0 * p[1] / r];
+        let sol = node_load(&s, node, f).unwrap();
+        assert!(sol.race_contact_forces.iter().all(|f| *f == 0.0));
+        let mut net = f;
+        for (c, h) in s.housing_contacts.iter().zip(&sol.housing_contact_forces) {
+            net[0] -= h * c.normal[0];
+            net[1] -= h * c.normal[1];
+        }
+        // The held crest takes the tangential remainder only.
+        let held = s.housing_contacts.iter().find(|c| c.node == sol.held_node).unwrap();
+        let radial_left = net[0] * held.normal[0] + net[1] * held.normal[1];
+        assert!(radial_left.abs() < 1e-6 * 50.0, "{net:?}");
+        let d = |i: usize| sol.node_displacements[i][0].hypot(sol.node_displacements[i][1]);
+        assert!(d(41) > 3.0 * d(71), "node 42 {:.3e} m, node 72 {:.3e} m", d(41), d(71));
+        assert!(node_load(&s, 73, f).unwrap_err().contains("not on the spring"));
     }
 }
