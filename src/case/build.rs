@@ -4,7 +4,7 @@
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::{AuxBearing, BallBearing, DragTorque, FatigueSettings, RingBearing};
 use crate::model::component::Component;
-use crate::model::thermal::{BearingThermal, SupportResistance, ThermalGeometry};
+use crate::model::thermal::{BearingThermal, ThermalGeometry};
 use crate::model::contact::{LineContact, PointContact, ShaftRaceContact, StribeckFriction};
 use crate::model::material::Material;
 use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor, TimoshenkoElement};
@@ -22,7 +22,7 @@ pub const ROS2_TOLERANCE: f64 = 1e-4;
 
 use super::bearing_catalogue::{self, BallGeometry};
 use super::error::CaseError;
-use super::ranges::{non_negative, positive};
+use super::ranges::{in_range, non_negative, positive};
 use super::spec::*;
 
 const MM: f64 = 1e-3;
@@ -39,14 +39,6 @@ pub struct BuiltCase {
     /// What the user should know about how the inputs were read: ignored
     /// columns of a data file, the accuracy of an interpolated O-ring model.
     pub notes: Vec<String>,
-}
-
-fn in_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, CaseError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(v)
-    } else {
-        Err(CaseError::invalid(field, format!("must be in [{lo}, {hi}], got {}", super::ranges::show(v))))
-    }
 }
 
 fn node(field: &str, n: usize, n_nodes: usize) -> Result<usize, CaseError> {
@@ -455,18 +447,8 @@ fn build_ball(
             expansion: non_negative(&f("thermal.expansion_per_k"), th.expansion_per_k)?,
             poisson: material.poisson_ratio,
             support_resistance: match &b.support {
-                SupportSpec::Sfd(sfd) => Some(SupportResistance {
-                    symbol: "R_SFD",
-                    between: "outer race – housing, through the squeeze film, in series with R_e",
-                    formula: "eq. (56) with lands and groove in parallel: 1 / Σ_zones 2π k_oil L_z / ln((r + c_z)/r)",
-                    value_k_per_w: super::damper::film_thermal_resistance(sfd, &f)?,
-                }),
-                SupportSpec::WavySpring(w) => Some(SupportResistance {
-                    symbol: "R_WFS",
-                    between: "outer race – housing, along the wavy spring's strip, in series with R_e",
-                    formula: "L_path / (k b t (2n − 1)), L_path = L5 + L4 + L3 (race contact to the crests either side)",
-                    value_k_per_w: super::wavy_spring::strip_thermal_resistance(w, k_steel),
-                }),
+                SupportSpec::Sfd(sfd) => Some(super::damper::film_thermal_resistance(sfd, &f)?),
+                SupportSpec::WavySpring(w) => Some(super::wavy_spring::strip_thermal_resistance(w, k_steel)),
                 _ => None,
             },
         }))

@@ -4,6 +4,7 @@ use std::sync::{Arc, Mutex};
 
 use crate::model::squeeze_film::{Cavitation, FilmTable, FluidInertia, ReynoldsSolver, SqueezeFilm};
 use crate::model::support::{FilmSolver, LinearMount, SqueezeFilmDamper};
+use crate::model::thermal::SupportResistance;
 
 use super::error::CaseError;
 use super::ranges::positive;
@@ -118,7 +119,12 @@ fn shared_table(film: SqueezeFilm) -> Arc<FilmTable> {
 }
 
 /// Radial thermal resistance of the film, eq. (56) (lands and groove in parallel), K/W.
-pub fn film_thermal_resistance(s: &SfdSpec, f: &dyn Fn(&str) -> String) -> Result<f64, CaseError> {
+pub fn film_thermal_resistance(s: &SfdSpec, f: &dyn Fn(&str) -> String) -> Result<SupportResistance, CaseError> {
     let k = positive(&f("support.oil_conductivity_w_per_m_k"), s.oil_conductivity_w_per_m_k)?;
-    Ok(squeeze_film(s, f)?.thermal_resistance(k))
+    Ok(SupportResistance {
+        symbol: "R_SFD",
+        between: "outer race – housing, through the squeeze film, in series with R_e",
+        formula: "eq. (56) with lands and groove in parallel: 1 / Σ_zones 2π k_oil L_z / ln((r + c_z)/r)",
+        value_k_per_w: squeeze_film(s, f)?.thermal_resistance(k),
+    })
 }

@@ -59,6 +59,15 @@ pub fn non_negative(field: &str, v: f64) -> Result<f64, CaseError> {
     }
 }
 
+/// A value in `[lo, hi]` (a ratio, a coefficient: no unit to take the range from).
+pub fn in_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, CaseError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(CaseError::invalid(field, format!("must be in [{lo}, {hi}], got {}", show(v))))
+    }
+}
+
 fn out_of_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> CaseError {
     CaseError::invalid(field, format!("must be in [{lo:e}, {hi:e}] {unit} (the physically meaningful range), got {}", show(v)))
 }

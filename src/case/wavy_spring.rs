@@ -2,9 +2,10 @@
 
 use crate::model::contact::StribeckFriction;
 use crate::model::support::wavy_spring::{Reduction, StripSection, WavySpring, WavySpringGeometry};
+use crate::model::thermal::SupportResistance;
 
 use super::error::CaseError;
-use super::ranges::{non_negative, positive};
+use super::ranges::{in_range, non_negative, positive};
 use super::spec::{ReductionSpec, WavySpringSpec};
 
 const MM: f64 = 1e-3;
@@ -80,9 +81,9 @@ pub fn wavy_spring(s: &WavySpringSpec, f: &dyn Fn(&str) -> String, race_diameter
     }
     let race_k = positive(&f("support.contact_k_n_per_m"), s.contact_k_n_per_m)?;
     let housing_k = if s.housing_rigid { race_k } else { positive(&f("support.housing_k_n_per_m"), s.housing_k_n_per_m)? };
-    let mu_dynamic = in_unit("mu_dynamic", s.mu_dynamic, &invalid)?;
+    let mu_dynamic = in_range(&f("support.mu_dynamic"), s.mu_dynamic, 0.0, 10.0)?;
     let friction = StribeckFriction {
-        mu_static: s.mu_static.map_or(Ok(mu_dynamic), |m| in_unit("mu_static", m, &invalid))?,
+        mu_static: s.mu_static.map_or(Ok(mu_dynamic), |m| in_range(&f("support.mu_static"), m, 0.0, 10.0))?,
         mu_dynamic,
         epsilon_f: positive(&f("support.epsilon_f_s_per_m"), s.epsilon_f_s_per_m)?,
         delta_f: non_negative(&f("support.delta_f_s_per_m"), s.delta_f_s_per_m)?,
@@ -103,9 +104,6 @@ pub fn wavy_spring(s: &WavySpringSpec, f: &dyn Fn(&str) -> String, race_diameter
     .map_err(|m| invalid("reduction", m))
 }
 
-fn in_unit(field: &str, v: f64, invalid: &dyn Fn(&str, String) -> CaseError) -> Result<f64, CaseError> {
-    if v.is_finite() && (0.0..=10.0).contains(&v) { Ok(v) } else { Err(invalid(field, format!("must be in [0, 10], got {v}"))) }
-}
 
 /// Thermal resistance of the strip between the outer race and the housing,
 /// K/W: each race contact (local node 6) conducts along the strip to the
@@ -115,9 +113,14 @@ fn in_unit(field: &str, v: f64, invalid: &dyn Fn(&str, String) -> CaseError) -> 
 /// paths in parallel. Contact resistances and the air around the strip are
 /// left out: contact resistance would raise it, conduction and convection
 /// through the air would lower it (docs/assumptions.md).
-pub fn strip_thermal_resistance(s: &WavySpringSpec, k_steel: f64) -> f64 {
+pub fn strip_thermal_resistance(s: &WavySpringSpec, k_steel: f64) -> SupportResistance {
     let l = &s.element_lengths_mm;
     let path = if l.len() == 6 { (l[4] + l[3] + l[2]) * MM } else { f64::NAN };
     let paths = (2 * s.n_bumps).saturating_sub(1).max(1) as f64;
-    path / (k_steel * s.width_mm * MM * s.thickness_mm * MM * paths)
+    SupportResistance {
+        symbol: "R_WFS",
+        between: "outer race – housing, along the wavy spring's strip, in series with R_e",
+        formula: "L_path / (k b t (2n − 1)), L_path = L5 + L4 + L3 (race contact to the crests either side)",
+        value_k_per_w: path / (k_steel * s.width_mm * MM * s.thickness_mm * MM * paths),
+    }
 }

@@ -94,23 +94,21 @@ impl WavySpring {
         geometry.check()?;
         let full = SpringStructure::assemble(&geometry);
         let (race_nodes, housing_nodes) = (geometry.race_nodes(), geometry.housing_nodes());
-        let (stiffness, mass, position): (DMatrix<f64>, DMatrix<f64>, Box<dyn Fn(usize) -> [usize; 2]>) = match reduction {
-            Reduction::Full => (full.stiffness.clone(), full.mass.clone(), Box::new(|node| [NODE_DOFS * node, NODE_DOFS * node + 1])),
+        // The dynamic degrees of freedom, in the full model's numbering.
+        let (kept, stiffness, mass) = match reduction {
+            Reduction::Full => ((0..full.n_dof()).collect::<Vec<usize>>(), full.stiffness.clone(), full.mass.clone()),
             Reduction::Guyan => {
                 let mut retained: Vec<usize> = race_nodes.iter().chain(&housing_nodes).copied().collect();
                 retained.sort_unstable();
                 let reduced = full.guyan(&SpringStructure::translations(&retained))?;
-                let order = retained.clone();
-                (reduced.stiffness, reduced.mass, Box::new(move |node| {
-                    let k = order.iter().position(|&r| r == node).expect("a contact node is retained");
-                    [2 * k, 2 * k + 1]
-                }))
+                (reduced.retained, reduced.stiffness, reduced.mass)
             }
         };
-        let rotation = match reduction {
-            Reduction::Full => (0..stiffness.nrows()).map(|i| i % NODE_DOFS == 2).collect(),
-            Reduction::Guyan => vec![false; stiffness.nrows()],
+        let position = |node: usize| {
+            let y = kept.iter().position(|&d| d == NODE_DOFS * node).expect("a contact node's translations are kept");
+            [y, y + 1]
         };
+        let rotation = kept.iter().map(|d| d % NODE_DOFS == 2).collect();
         let mass_inverse = mass.clone().cholesky().ok_or("the spring's mass matrix is not positive definite")?.inverse();
         let contact = |node: usize| {
             let p = full.nodes[node];
@@ -160,28 +158,30 @@ impl WavySpring {
         if compression > 0.0 { (stiffness * compression + self.contact_damping * rate).max(0.0) } else { 0.0 }
     }
 
+    /// Force of race contact `c` on its node: pushes only, friction on the
+    /// slip of the race surface past the node (eqs. 61–63).
+    fn race_contact(&self, c: &NodeContact, u: [f64; 2], v: [f64; 2], q: &[f64], qd: &[f64]) -> ContactForce {
+        let (d, dd, slip) = self.race_gap(c, u, v, q, qd);
+        let normal = self.push(self.race_contact_stiffness, d, dd);
+        let friction = if normal > 0.0 { self.friction.coefficient(slip) * normal } else { 0.0 };
+        ContactForce { normal, friction }
+    }
+
+    /// Force of housing contact `c` on its node (inward normal, friction against its slip).
+    fn housing_contact(&self, c: &NodeContact, q: &[f64], qd: &[f64]) -> ContactForce {
+        let (d, dd, slip) = self.housing_gap(c, q, qd);
+        let normal = self.push(self.housing_stiffness, d, dd);
+        let friction = if normal > 0.0 { -self.friction.coefficient(slip) * normal } else { 0.0 };
+        ContactForce { normal, friction }
+    }
+
     /// Contact forces on the spring's nodes: (race contacts, housing contacts).
     pub fn contact_forces(&self, u: [f64; 2], v: [f64; 2], x: &[f64]) -> (Vec<ContactForce>, Vec<ContactForce>) {
         let (q, qd) = x.split_at(self.n_dof());
-        let race = self
-            .race_contacts
-            .iter()
-            .map(|c| {
-                let (d, dd, slip) = self.race_gap(c, u, v, q, qd);
-                let n = self.push(self.race_contact_stiffness, d, dd);
-                ContactForce { normal: n, friction: self.friction.coefficient(slip) * n }
-            })
-            .collect();
-        let housing = self
-            .housing_contacts
-            .iter()
-            .map(|c| {
-                let (d, dd, slip) = self.housing_gap(c, q, qd);
-                let n = self.push(self.housing_stiffness, d, dd);
-                ContactForce { normal: n, friction: -self.friction.coefficient(slip) * n }
-            })
-            .collect();
-        (race, housing)
+        (
+            self.race_contacts.iter().map(|c| self.race_contact(c, u, v, q, qd)).collect(),
+            self.housing_contacts.iter().map(|c| self.housing_contact(c, q, qd)).collect(),
+        )
     }
 }
 
@@ -218,27 +218,23 @@ impl SupportLaw for WavySpring {
             }
         };
         for c in &self.race_contacts {
-            let (d, dd, slip) = self.race_gap(c, u, v, q, qd);
-            let normal = self.push(self.race_contact_stiffness, d, dd);
-            if normal == 0.0 {
+            let cf = self.race_contact(c, u, v, q, qd);
+            if cf.normal == 0.0 {
                 continue;
             }
-            let friction = self.friction.coefficient(slip) * normal;
             for k in 0..2 {
-                let force = normal * c.normal[k] + friction * c.tangent[k];
+                let force = cf.normal * c.normal[k] + cf.friction * c.tangent[k];
                 push_column(c.dofs[k], force, &mut acc);
                 on_race[k] -= force;
             }
         }
         for c in &self.housing_contacts {
-            let (d, dd, slip) = self.housing_gap(c, q, qd);
-            let normal = self.push(self.housing_stiffness, d, dd);
-            if normal == 0.0 {
+            let cf = self.housing_contact(c, q, qd);
+            if cf.normal == 0.0 {
                 continue;
             }
-            let friction = -self.friction.coefficient(slip) * normal;
             for k in 0..2 {
-                push_column(c.dofs[k], -normal * c.normal[k] + friction * c.tangent[k], &mut acc);
+                push_column(c.dofs[k], -cf.normal * c.normal[k] + cf.friction * c.tangent[k], &mut acc);
             }
         }
         SupportReaction::force(on_race)
