@@ -9,7 +9,8 @@
 //! - [`analysis`]: linear analyses of the rotor (modes, Campbell data);
 //! - [`case`]: the TOML case file, its validation and the build of a model;
 //! - [`study`]: study files, the parallel runner, the SQLite store, Pareto and maps;
-//! - [`report`]: plots and exports drawn from results.
+//! - [`report`]: plots and exports drawn from results;
+//! - [`service`]: `catcher serve`, the HTTP API and web page over the study layer.
 //!
 //! Equation numbers in doc comments refer to the dissertation in
 //! `shared/seeds` (chapter II rotor–AB model unless stated otherwise).
@@ -21,5 +22,6 @@ pub mod life;
 pub mod model;
 pub mod optim;
 pub mod report;
+pub mod service;
 pub mod sim;
 pub mod study;

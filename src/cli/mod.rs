@@ -8,6 +8,7 @@ mod fit_oring;
 mod modes;
 mod optimize;
 mod rainflow;
+mod serve;
 mod sfd_coefficients;
 mod simulate;
 mod study;
@@ -58,6 +59,8 @@ pub enum Command {
     OringSynthetic(fit_oring::SyntheticArgs),
     /// A case's wavy friction spring alone under a static load on its race (Figs. 46–47).
     WfsStatic(wfs_static::Args),
+    /// The design-optimisation service: HTTP API, job queue and web page on the study store.
+    Serve(serve::Args),
 }
 
 /// Bad command-line input (exit status 2).
@@ -99,6 +102,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::SfdCoefficients(a) => sfd_coefficients::run(a),
         Command::OringSynthetic(a) => fit_oring::synthetic(a),
         Command::WfsStatic(a) => wfs_static::run(a),
+        Command::Serve(a) => serve::run(a),
     }
 }
 

@@ -6,7 +6,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use catcher::report::{Series, write_convergence_plot};
 use catcher::study::optimizer::{OptimizeEvent, OptimizeOptions, optimize_study};
-use catcher::study::pareto::front;
 use catcher::study::runner::LoadedStudy;
 
 use super::study::{DbArg, load, print_designs};
@@ -43,7 +42,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         eprintln!("note: {n}");
     }
     let name = study.spec.study.name.clone();
-    let options = OptimizeOptions { db: a.db.db.clone(), jobs: a.jobs, budget: a.budget, batch: a.batch, seed: a.seed };
+    let options = OptimizeOptions { db: a.db.db.clone(), jobs: a.jobs, budget: a.budget, batch: a.batch, seed: a.seed, cancel: Default::default() };
     let (_, resolved) = catcher::study::optimizer::resolve(&study, &options)?;
     let goal = study.spec.goals()?[0];
     println!(
@@ -82,10 +81,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let l = load(&a.db.db, &name)?;
     println!("  best designs:");
     print_designs(&l, 5);
-    let goals = l.spec.goals()?;
-    if goals.len() == 2 {
-        let entries = front(&l.designs, (goals[0].metric, goals[0].sense), (goals[1].metric, goals[1].sense));
-        println!("  Pareto front ({} vs {}): {} designs; `catcher pareto {name}` lists them", goals[0].metric.column(), goals[1].metric.column(), entries.iter().filter(|e| e.on_front).count());
+    if let Some(p) = l.objective_front() {
+        println!("  Pareto front ({} vs {}): {} designs; `catcher pareto {name}` lists them", p.x.0.column(), p.y.0.column(), p.entries.iter().filter(|e| e.on_front).count());
     }
     std::fs::create_dir_all(&a.out)?;
     std::fs::write(a.out.join("report.json"), serde_json::to_string_pretty(&report)?)?;

@@ -7,15 +7,11 @@ use clap::Subcommand;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use catcher::report::{write_map_plots, write_pareto_plot};
-use catcher::study::aggregate::{DesignResult, Senses, designs};
-use catcher::study::map::build_map;
 use catcher::study::metrics::Metric;
-use catcher::study::pareto::front;
 use catcher::study::runner::{LoadedStudy, RunOptions, run_study};
-use catcher::study::spec::{Sense, StudySpec};
-use catcher::study::store::{RunRow, Store, StudyRow, blocking};
+use catcher::study::store::{RunRow, Store, blocking};
+use catcher::study::view::{StudyView, map_csv};
 
-use super::UsageError;
 
 #[derive(clap::Args, Debug)]
 pub struct DbArg {
@@ -69,53 +65,15 @@ pub enum StudyCommand {
     },
 }
 
-/// The study's stored spec, designs and runs.
-pub(super) struct Loaded {
-    row: StudyRow,
-    pub(super) spec: StudySpec,
-    runs: Vec<RunRow>,
-    pub(super) designs: Vec<DesignResult>,
-    senses: Senses,
-}
-
-pub(super) fn load(db: &PathBuf, name: &str) -> anyhow::Result<Loaded> {
-    let (row, runs) = blocking(async {
-        let store = Store::open_existing(db).await?;
-        let row = store.study(name).await?;
-        let runs = store.runs(row.id).await?;
-        Ok::<_, catcher::study::StudyError>((row, runs))
-    })?;
-    let spec = StudySpec::parse(&row.spec_toml, name)?;
-    let (goals, limits) = (spec.goals()?, spec.limits()?);
-    let senses = Senses::new(&goals, &limits);
-    let designs = designs(&runs, spec.aggregate.robust, &senses, &limits);
-    Ok(Loaded { row, spec, runs, designs, senses })
+pub(super) fn load(db: &std::path::Path, name: &str) -> anyhow::Result<StudyView> {
+    Ok(StudyView::load(db, name)?)
 }
 
 fn fmt(v: Option<f64>) -> String {
     v.map_or("–".into(), |v| if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-3) { format!("{v:.3e}") } else { format!("{v:.4}") })
 }
 
-/// Orders designs best-first: feasible first, then by the first objective.
-fn best_first(l: &Loaded) -> Vec<&DesignResult> {
-    let goal = l.spec.goals().ok().and_then(|g| g.first().copied());
-    let mut d: Vec<&DesignResult> = l.designs.iter().collect();
-    d.sort_by(|a, b| {
-        b.feasible.cmp(&a.feasible).then_with(|| match goal {
-            Some(g) => {
-                let key = |x: &DesignResult| {
-                    let v = x.metrics.get(g.metric).unwrap_or(f64::NAN);
-                    if g.sense == Sense::Minimize { v } else { -v }
-                };
-                key(a).total_cmp(&key(b))
-            }
-            None => a.design_index.cmp(&b.design_index),
-        })
-    });
-    d
-}
-
-pub(super) fn print_designs(l: &Loaded, top: usize) {
+pub(super) fn print_designs(l: &StudyView, top: usize) {
     let params: Vec<String> = l.designs.first().map_or(vec![], |d| d.parameters.0.iter().map(|p| p.0.clone()).collect());
     let mut shown: Vec<Metric> = l.spec.goals().unwrap_or_default().iter().map(|g| g.metric).collect();
     for c in l.spec.limits().unwrap_or_default() {
@@ -132,7 +90,7 @@ pub(super) fn print_designs(l: &Loaded, top: usize) {
         .chain(["feasible".to_string()])
         .collect();
     println!("  {}", header.join("  "));
-    for d in best_first(l).into_iter().take(top) {
+    for d in l.best_first().into_iter().take(top) {
         let mut row = vec![format!("{:>6}", d.design_index)];
         row.extend(d.parameters.0.iter().map(|p| fmt(Some(p.1))));
         row.extend(shown.iter().map(|&m| fmt(d.metrics.get(m))));
@@ -160,7 +118,7 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
                 bar.set_length(todo as u64);
                 bar.set_position(done as u64);
             };
-            let options = RunOptions { db: db.db.clone(), jobs, retry_failed };
+            let options = RunOptions { db: db.db.clone(), jobs, retry_failed, cancel: Default::default() };
             let report = run_study(&loaded, &options, &progress)?;
             bar.finish_and_clear();
             println!(
@@ -178,11 +136,8 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
             let feasible = l.designs.iter().filter(|d| d.feasible).count();
             println!("  {} of {} designs feasible; results in {}", feasible, l.designs.len(), db.db.display());
             print_designs(&l, 5);
-            if let Ok(goals) = l.spec.goals() {
-                if goals.len() >= 2 {
-                    let entries = front(&l.designs, (goals[0].metric, goals[0].sense), (goals[1].metric, goals[1].sense));
-                    println!("  Pareto front ({} vs {}): {} designs", goals[0].metric.column(), goals[1].metric.column(), entries.iter().filter(|e| e.on_front).count());
-                }
+            if let Some(p) = l.objective_front() {
+                println!("  Pareto front ({} vs {}): {} designs", p.x.0.column(), p.y.0.column(), p.entries.iter().filter(|e| e.on_front).count());
             }
             print_failures(&l.runs, 5);
             if !report.complete && report.held_elsewhere > 0 {
@@ -225,13 +180,7 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
         StudyCommand::Show { name, db, top, json } => {
             let l = load(&db.db, &name)?;
             if json {
-                let out = serde_json::json!({
-                    "study": l.row.name, "created_at": l.row.created_at, "finished_at": l.row.finished_at,
-                    "code_version": l.row.code_version,
-                    "runs": {"done": l.row.done, "failed": l.row.failed, "pending": l.row.pending, "running": l.row.running},
-                    "designs": best_first(&l).into_iter().take(top).collect::<Vec<_>>(),
-                });
-                println!("{}", serde_json::to_string_pretty(&out)?);
+                println!("{}", serde_json::to_string_pretty(&l.show_json(top))?);
                 return Ok(());
             }
             println!("study {} (created {}, code {})", l.row.name, l.row.created_at, l.row.code_version);
@@ -243,7 +192,6 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
             println!("  designs: {} ({} feasible), robust aggregate: {:?}", l.designs.len(), feasible, l.spec.aggregate.robust);
             print_designs(&l, top);
             print_failures(&l.runs, top);
-            let _ = &l.senses;
             Ok(())
         }
         StudyCommand::Delete { name, db } => {
@@ -281,46 +229,21 @@ pub struct ParetoArgs {
     pub plot: Option<PathBuf>,
 }
 
-fn axis(l: &Loaded, given: Option<&str>, k: usize, flag: &str) -> anyhow::Result<(Metric, Sense)> {
-    let goals = l.spec.goals()?;
-    let metric = match given {
-        Some(name) => Metric::parse(name).ok_or_else(|| {
-            UsageError(format!(
-                "{flag}: unknown metric '{name}', expected one of {}",
-                Metric::ALL.iter().map(|m| m.column()).collect::<Vec<_>>().join(", ")
-            ))
-        })?,
-        None => goals.get(k).map(|g| g.metric).ok_or_else(|| UsageError(format!("the study has fewer than {} objectives: give {flag}", k + 1)))?,
-    };
-    Ok((metric, l.senses.of(metric)))
-}
-
 pub fn pareto(a: ParetoArgs) -> anyhow::Result<()> {
     let l = load(&a.db.db, &a.name)?;
-    let x = axis(&l, a.x.as_deref(), 0, "--x")?;
-    let y = axis(&l, a.y.as_deref(), 1, "--y")?;
-    for (m, flag) in [(x.0, "--x"), (y.0, "--y")] {
-        if l.designs.iter().all(|d| d.metrics.get(m).is_none()) {
-            return Err(UsageError(format!(
-                "{flag}: metric {} is not available in study '{}' (its bearing model does not compute it)",
-                m.column(),
-                a.name
-            ))
-            .into());
-        }
-    }
-    let entries = front(&l.designs, x, y);
+    let p = l.pareto(a.x.as_deref(), a.y.as_deref(), ["--x", "--y"])?;
+    let (x, y) = (p.x, p.y);
     if let Some(dir) = &a.plot {
         std::fs::create_dir_all(dir)?;
-        for p in write_pareto_plot(dir, &a.name, &entries, x.0, y.0).map_err(|e| anyhow::anyhow!("{e}"))? {
+        for p in write_pareto_plot(dir, &a.name, &p.entries, x.0, y.0).map_err(|e| anyhow::anyhow!("{e}"))? {
             eprintln!("wrote {}", p.display());
         }
     }
-    let shown: Vec<_> = entries.iter().filter(|e| a.all || e.on_front).collect();
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&serde_json::json!({"study": a.name, "x": x.0.column(), "y": y.0.column(), "designs": shown}))?);
+        println!("{}", serde_json::to_string_pretty(&l.pareto_json(&p, a.all))?);
         return Ok(());
     }
+    let shown: Vec<_> = p.entries.iter().filter(|e| a.all || e.on_front).collect();
     let params: Vec<String> = l.designs.first().map_or(vec![], |d| d.parameters.0.iter().map(|p| p.0.clone()).collect());
     let sep = if a.csv { "," } else { "  " };
     let mut header = vec!["design".to_string()];
@@ -361,36 +284,15 @@ pub struct MapArgs {
 
 pub fn map(a: MapArgs) -> anyhow::Result<()> {
     let l = load(&a.db.db, &a.name)?;
-    let grid = build_map(&a.name, &l.runs, &a.x, &a.y, l.spec.aggregate.robust, &l.senses, &l.spec.limits()?)?;
+    let grid = l.map(&a.x, &a.y)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
-    let mut fields: Vec<Metric> = l.spec.goals()?.iter().map(|g| g.metric).collect();
-    for c in l.spec.limits()? {
-        if !fields.contains(&c.metric) {
-            fields.push(c.metric);
-        }
-    }
-    fields.retain(|&m| grid.cells.iter().flatten().any(|c| c.metrics.get(m).is_some()));
+    let fields = l.map_fields(&grid);
     std::fs::write(a.out.join("map.json"), serde_json::to_string_pretty(&grid)? + "\n")?;
-    let mut csv = format!("{},{},runs,failed_runs,feasible", grid.x_param, grid.y_param);
-    for m in Metric::ALL {
-        csv.push_str(&format!(",{}", m.column()));
-    }
-    csv.push_str(",violations\n");
-    for c in grid.cells.iter().flatten() {
-        csv.push_str(&format!("{},{},{},{},{}", c.x, c.y, c.runs, c.failed_runs, c.feasible));
-        for m in Metric::ALL {
-            csv.push_str(&format!(",{}", c.metrics.get(m).map_or(String::new(), |v| v.to_string())));
-        }
-        csv.push_str(&format!(",\"{}\"\n", c.violations.join("; ").replace('"', "'")));
-    }
-    std::fs::write(a.out.join("map.csv"), csv)?;
+    std::fs::write(a.out.join("map.csv"), map_csv(&grid))?;
     let mut written = write_map_plots(&a.out, &grid, &fields).map_err(|e| anyhow::anyhow!("{e}"))?;
-    if let Ok(goals) = l.spec.goals() {
-        if goals.len() >= 2 {
-            let entries = front(&l.designs, (goals[0].metric, goals[0].sense), (goals[1].metric, goals[1].sense));
-            if let Ok(p) = write_pareto_plot(&a.out, &a.name, &entries, goals[0].metric, goals[1].metric) {
-                written.extend(p);
-            }
+    if let Some(p) = l.objective_front() {
+        if let Ok(files) = write_pareto_plot(&a.out, &a.name, &p.entries, p.x.0, p.y.0) {
+            written.extend(files);
         }
     }
     let feasible = grid.cells.iter().flatten().filter(|c| c.feasible).count();

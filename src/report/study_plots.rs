@@ -148,18 +148,26 @@ pub fn write_map_plots(dir: &Path, grid: &MapGrid, fields: &[Metric]) -> PlotRes
     Ok(written)
 }
 
-/// `pareto.svg/png`: every design in (x, y), feasible and infeasible marked, the front joined.
+/// `pareto.svg/png`: every design in (x, y), feasible and infeasible marked,
+/// the front joined. Fatigue life is drawn on a log axis: it spans 1 to 1e5
+/// drops, and on a linear one every short-lived design sits on zero.
 pub fn write_pareto_plot(dir: &Path, study: &str, entries: &[ParetoEntry], x: Metric, y: Metric) -> PlotResult {
     let path = dir.join("pareto.svg");
-    let pts: Vec<(f64, f64)> = entries.iter().filter_map(|e| Some((e.x?, e.y?))).collect();
+    let log_x = x.is_life() && entries.iter().filter_map(|e| e.x).all(|v| v > 0.0);
+    let log_y = y.is_life() && entries.iter().filter_map(|e| e.y).all(|v| v > 0.0);
+    let place = |e: &ParetoEntry| -> Option<(f64, f64)> {
+        let (vx, vy) = (e.x?, e.y?);
+        Some((if log_x { vx.log10() } else { vx }, if log_y { vy.log10() } else { vy }))
+    };
+    let pts: Vec<(f64, f64)> = entries.iter().filter_map(place).collect();
     if pts.is_empty() {
         return Err(format!("no design of '{study}' has both {} and {}", x.column(), y.column()).into());
     }
     let (mut x0, mut x1, mut y0, mut y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |a, p| {
         (a.0.min(p.0), a.1.max(p.0), a.2.min(p.1), a.3.max(p.1))
     });
-    let px = ((x1 - x0) * 0.08).max(1e-9 * x1.abs().max(1.0));
-    let py = ((y1 - y0) * 0.08).max(1e-9 * y1.abs().max(1.0));
+    let px = ((x1 - x0) * 0.08).max(if log_x { 0.5 } else { 1e-9 * x1.abs().max(1.0) });
+    let py = ((y1 - y0) * 0.08).max(if log_y { 0.5 } else { 1e-9 * y1.abs().max(1.0) });
     (x0, x1, y0, y1) = (x0 - px, x1 + px, y0 - py, y1 + py);
     let root = SVGBackend::new(&path, (800, 600)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -169,10 +177,21 @@ pub fn write_pareto_plot(dir: &Path, study: &str, entries: &[ParetoEntry], x: Me
         .x_label_area_size(45)
         .y_label_area_size(80)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart.configure_mesh().x_desc(x.column()).y_desc(y.column()).draw()?;
-    let infeasible: Vec<(f64, f64)> = entries.iter().filter(|e| e.rank.is_none()).filter_map(|e| Some((e.x?, e.y?))).collect();
-    let dominated: Vec<(f64, f64)> = entries.iter().filter(|e| e.rank.is_some_and(|r| r > 0)).filter_map(|e| Some((e.x?, e.y?))).collect();
-    let mut front: Vec<(f64, f64)> = entries.iter().filter(|e| e.on_front).filter_map(|e| Some((e.x?, e.y?))).collect();
+    let decade = |v: &f64| short(10f64.powf(*v));
+    let x_desc = if log_x { format!("{} (log scale)", x.column()) } else { x.column().to_string() };
+    let y_desc = if log_y { format!("{} (log scale)", y.column()) } else { y.column().to_string() };
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_desc).y_desc(y_desc);
+    if log_x {
+        mesh.x_label_formatter(&decade);
+    }
+    if log_y {
+        mesh.y_label_formatter(&decade);
+    }
+    mesh.draw()?;
+    let infeasible: Vec<(f64, f64)> = entries.iter().filter(|e| e.rank.is_none()).filter_map(place).collect();
+    let dominated: Vec<(f64, f64)> = entries.iter().filter(|e| e.rank.is_some_and(|r| r > 0)).filter_map(place).collect();
+    let mut front: Vec<(f64, f64)> = entries.iter().filter(|e| e.on_front).filter_map(place).collect();
     front.sort_by(|a, b| a.0.total_cmp(&b.0));
     chart
         .draw_series(infeasible.iter().map(|&p| Cross::new(p, 5, RGBColor(200, 60, 50).stroke_width(2))))?

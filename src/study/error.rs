@@ -20,6 +20,8 @@ pub enum StudyError {
     UnknownStudy(String),
     #[error("{0}")]
     Query(String),
+    #[error("study '{0}' was cancelled; its finished runs are kept, and running it again resumes")]
+    Cancelled(String),
 }
 
 impl StudyError {

@@ -3,11 +3,13 @@
 //!
 //! Pipeline: [`spec`] (the study file) → [`expand`] (design points × samples)
 //! → [`runner`] (rayon workers, one writer) → [`store`] (sqlx/SQLite) →
-//! [`aggregate`], [`pareto`], [`map`] (queries).
+//! [`aggregate`], [`pareto`], [`map`] (queries) → [`view`] (the answers the
+//! CLI and the service give).
 
 pub mod aggregate;
 mod error;
 pub mod expand;
+pub mod jobs;
 pub mod map;
 pub mod metrics;
 pub mod optimizer;
@@ -15,5 +17,6 @@ pub mod pareto;
 pub mod runner;
 pub mod spec;
 pub mod store;
+pub mod view;
 
 pub use error::StudyError;

@@ -28,7 +28,7 @@ use super::aggregate::{DesignResult, Senses, designs};
 use super::error::StudyError;
 use super::expand::{Assignment, from_unit_box};
 use super::metrics::Metric;
-use super::runner::{LoadedStudy, execute};
+use super::runner::{Cancel, LoadedStudy, execute};
 use super::spec::{Goal, Limit, Sense};
 use super::store::Store;
 use crate::optim::{Evaluation, Method, OptimizeError, Progress, Settings, Trace, optimize};
@@ -45,6 +45,8 @@ pub struct OptimizeOptions {
     pub budget: Option<usize>,
     pub batch: Option<usize>,
     pub seed: Option<u64>,
+    /// Stops the optimisation after the runs in flight ([`StudyError::Cancelled`]).
+    pub cancel: Cancel,
 }
 
 /// The settings a run resolved to.
@@ -162,6 +164,7 @@ struct StudyProblem<'a, 'e> {
     store: Store,
     study_id: i64,
     jobs: usize,
+    cancel: Cancel,
     transform: Transform,
     senses: Senses,
     runtime: tokio::runtime::Runtime,
@@ -179,6 +182,9 @@ struct ProblemState {
 
 impl StudyProblem<'_, '_> {
     fn evaluate_batch(&self, points: &[Vec<f64>]) -> Result<Vec<Evaluation>, StudyError> {
+        if self.cancel.is_cancelled() {
+            return Err(StudyError::Cancelled(self.study.spec.study.name.clone()));
+        }
         let mut st = self.state.lock().map_err(|_| StudyError::Query("optimiser state lock poisoned".into()))?;
         let first = st.next_index;
         let wanted: Vec<Assignment> = points.iter().map(|u| from_unit_box(&self.study.spec.design, u)).collect();
@@ -211,10 +217,13 @@ impl StudyProblem<'_, '_> {
                     f(OptimizeEvent::Runs(done, todo));
                 }
             };
-            let (finished, _) = if tasks.is_empty() { (0, 0) } else { execute(&self.store, self.study, tasks, self.jobs, &progress, None).await? };
+            let (finished, _) = if tasks.is_empty() { (0, 0) } else { execute(&self.store, self.study, tasks, self.jobs, &progress, None, &self.cancel).await? };
             let runs: Vec<_> = self.store.runs(self.study_id).await?.into_iter().filter(|r| range.contains(&r.design_index)).collect();
             Ok::<_, StudyError>((runs, finished, pending_designs))
         })?;
+        if self.cancel.is_cancelled() {
+            return Err(StudyError::Cancelled(self.study.spec.study.name.clone()));
+        }
         let results = designs(&runs, self.study.spec.aggregate.robust, &self.senses, &self.transform.limits);
         // From the store: designs stored before this batch whose runs were all done
         // (a stored design with pending runs is simulated now, not reused).
@@ -374,6 +383,7 @@ pub fn optimize_study(
         store,
         study_id,
         jobs: options.jobs,
+        cancel: options.cancel.clone(),
         transform: transform.clone(),
         senses,
         runtime,
@@ -413,6 +423,7 @@ pub fn optimize_study(
         worker.join().map_err(|_| StudyError::Query("the optimiser thread panicked".into()))
     })?;
     let trace: Trace = trace.map_err(|e| match e {
+        _ if options.cancel.is_cancelled() => StudyError::Cancelled(spec.study.name.clone()),
         OptimizeError::Problem(m) => StudyError::Query(m),
         other => StudyError::invalid("optimizer", other.to_string()),
     })?;

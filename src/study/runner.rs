@@ -54,8 +54,28 @@ impl LoadedStudy {
             path: base_case_path.display().to_string(),
             message: format!("{e} (study.base_case is relative to the study file)"),
         })?;
+        Self::from_parts(spec, spec_text, base_case_path, base_case_text, None)
+    }
+
+    /// A study from its text and its base case's (a service's submission).
+    /// `base_case_path` places the case: the files it names are read relative
+    /// to its folder. With `confine`, every such file must lie under that
+    /// folder (after resolving `..` and links), or the study is refused
+    /// before any of them is read.
+    pub fn from_parts(
+        spec: StudySpec,
+        spec_text: String,
+        base_case_path: PathBuf,
+        base_case_text: String,
+        confine: Option<&Path>,
+    ) -> Result<Self, StudyError> {
         let plan = plan(&spec)?;
         let mut study = Self { spec, spec_text, base_case_path, base_case_text, plan, inputs: Vec::new(), notes: Vec::new() };
+        if let Some(root) = confine {
+            for f in study.input_files()? {
+                within(root, &f)?;
+            }
+        }
         study.inputs = study.read_inputs()?;
         // Fail early on a path that does not exist in the case or a value it rejects.
         if let (Some(d), Some(s)) = (study.plan.designs.first(), study.plan.samples.first()) {
@@ -96,11 +116,10 @@ impl LoadedStudy {
         Ok(())
     }
 
-    /// The files the runs' cases read and the sha256 of each one's content.
-    /// Design variables are numbers, so only the study's `set` and the
-    /// baselines' can change which files a case names: the first design and
-    /// every baseline cover all of them.
-    fn read_inputs(&self) -> Result<Vec<(PathBuf, String)>, StudyError> {
+    /// The files the runs' cases read. Design variables are numbers, so only
+    /// the study's `set` and the baselines' can change which files a case
+    /// names: the first design and every baseline cover all of them.
+    pub fn input_files(&self) -> Result<Vec<PathBuf>, StudyError> {
         let dir = self.base_case_path.parent().unwrap_or(Path::new("."));
         let (Some(d), Some(s)) = (self.plan.designs.first(), self.plan.samples.first()) else { return Ok(Vec::new()) };
         let n = self.plan.designs.len();
@@ -114,7 +133,12 @@ impl LoadedStudy {
         }
         files.sort();
         files.dedup();
-        files
+        Ok(files)
+    }
+
+    /// [`Self::input_files`] with the sha256 of each one's content.
+    fn read_inputs(&self) -> Result<Vec<(PathBuf, String)>, StudyError> {
+        self.input_files()?
             .into_iter()
             .map(|f| {
                 let bytes = std::fs::read(&f).map_err(|e| StudyError::Io { path: f.display().to_string(), message: format!("{e} (a file the study's case reads)") })?;
@@ -206,6 +230,44 @@ impl LoadedStudy {
     }
 }
 
+/// Refuses a file outside `root` (a case that names `../../etc/passwd` or an
+/// absolute path on a server): `root` and the file are compared after
+/// resolving `..` and symbolic links. A file that does not exist is left to
+/// the reader, which names it.
+pub fn within(root: &Path, file: &Path) -> Result<(), StudyError> {
+    let outside = || {
+        StudyError::invalid(
+            "case input file",
+            format!("'{}' is outside the data directory {}: a case may only read files under it", file.display(), root.display()),
+        )
+    };
+    let root = root.canonicalize().map_err(|e| StudyError::Io { path: root.display().to_string(), message: e.to_string() })?;
+    match file.canonicalize() {
+        Ok(f) if f.starts_with(&root) => Ok(()),
+        Ok(_) => Err(outside()),
+        // Not there: judge the path's own components.
+        Err(_) if file.components().any(|c| matches!(c, std::path::Component::ParentDir)) || (file.is_absolute() && !file.starts_with(&root)) => {
+            Err(outside())
+        }
+        Err(_) => Ok(()),
+    }
+}
+
+/// A request to stop a study or an optimisation: workers start no new run,
+/// runs in flight finish and are stored, claimed runs not started are given
+/// back, and the runner returns [`StudyError::Cancelled`].
+#[derive(Debug, Clone, Default)]
+pub struct Cancel(std::sync::Arc<std::sync::atomic::AtomicBool>);
+
+impl Cancel {
+    pub fn cancel(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::SeqCst);
+    }
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::SeqCst)
+    }
+}
+
 /// How to run a study.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -213,6 +275,7 @@ pub struct RunOptions {
     /// Worker threads (0: all cores).
     pub jobs: usize,
     pub retry_failed: bool,
+    pub cancel: Cancel,
 }
 
 /// What a study run did.
@@ -267,12 +330,17 @@ async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress
     let (mut finished, mut failed) = (0, 0);
     progress(0, todo);
     loop {
+        if options.cancel.is_cancelled() {
+            store.release(id, &owner).await?;
+            return Err(StudyError::Cancelled(name.clone()));
+        }
         let tasks = store.claim(id, &owner, false, 2 * workers, LEASE_S).await?;
         if tasks.is_empty() {
             break;
         }
         let offset = finished;
-        let (f, e) = execute(&store, study, tasks, options.jobs, &|done, _| progress((offset + done).min(todo), todo), Some(&owner)).await?;
+        let progress = |done: usize, _: usize| progress((offset + done).min(todo), todo);
+        let (f, e) = execute(&store, study, tasks, options.jobs, &progress, Some(&owner), &options.cancel).await?;
         finished += f;
         failed += e;
     }
@@ -304,6 +372,7 @@ pub(crate) async fn execute(
     jobs: usize,
     progress: Progress<'_>,
     owner: Option<&Owner>,
+    cancel: &Cancel,
 ) -> Result<(usize, usize), StudyError> {
     let todo = tasks.len();
     progress(0, todo);
@@ -318,10 +387,11 @@ pub(crate) async fn execute(
     let worker = {
         let study = study.clone();
         let stop = stop.clone();
+        let cancel = cancel.clone();
         std::thread::spawn(move || {
             pool.install(|| {
                 tasks.par_iter().for_each_with(tx, |tx, task| {
-                    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    if stop.load(std::sync::atomic::Ordering::Relaxed) || cancel.is_cancelled() {
                         return;
                     }
                     let _ = tx.send(RunEvent::Started { id: task.id });

@@ -19,7 +19,7 @@ pub const CODE_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// An open study database.
 #[derive(Debug, Clone)]
 pub struct Store {
-    pool: SqlitePool,
+    pub(super) pool: SqlitePool,
     path: PathBuf,
 }
 
@@ -77,6 +77,17 @@ pub struct RunRow {
     pub metrics: MetricValues,
     pub backward_whirl: Option<bool>,
     pub wall_time_s: Option<f64>,
+}
+
+/// One run with what is needed to show or recompute it.
+#[derive(Debug, Clone)]
+pub struct RunDetail {
+    pub run: RunRow,
+    pub study_name: String,
+    pub spec_toml: String,
+    pub base_case_toml: String,
+    /// The drop's `summary.json` as stored (absent if the run failed before one).
+    pub summary_json: Option<String>,
 }
 
 /// Who simulates a run: `host:pid:start-nanoseconds`, unique per process.
@@ -198,7 +209,7 @@ impl Store {
         Ok(n > 0)
     }
 
-    fn err(&self) -> impl Fn(sqlx::Error) -> StudyError + '_ {
+    pub(super) fn err(&self) -> impl Fn(sqlx::Error) -> StudyError + '_ {
         db_err(&self.path)
     }
 
@@ -360,6 +371,28 @@ impl Store {
             .await
             .map_err(self.err())?;
         Ok(())
+    }
+
+    /// Gives back the runs of a study that `owner` claimed and holds as
+    /// running: after its workers stopped (a cancelled study), every such run
+    /// was never started, and another process may take it at once.
+    pub async fn release(&self, study_id: i64, owner: &Owner) -> Result<(), StudyError> {
+        sqlx::query("UPDATE runs SET status = 'pending', owner = NULL, lease_until = NULL, started_at = NULL WHERE study_id = ? AND owner = ? AND status = 'running'")
+            .bind(study_id)
+            .bind(&owner.0)
+            .execute(&self.pool)
+            .await
+            .map_err(self.err())?;
+        Ok(())
+    }
+
+    /// The identity hash a study is stored under, if it is stored.
+    pub async fn spec_hash(&self, name: &str) -> Result<Option<String>, StudyError> {
+        if !self.has_schema().await? {
+            return Ok(None);
+        }
+        let row = sqlx::query("SELECT spec_hash FROM studies WHERE name = ?").bind(name).fetch_optional(&self.pool).await.map_err(self.err())?;
+        Ok(row.map(|r| r.get("spec_hash")))
     }
 
     /// Extends the lease of every run `owner` is simulating.
@@ -545,6 +578,36 @@ impl Store {
                 })
             })
             .collect()
+    }
+
+    /// The run with id `id`, if stored.
+    pub async fn run_detail(&self, id: i64) -> Result<Option<RunDetail>, StudyError> {
+        if !self.has_schema().await? {
+            return Ok(None);
+        }
+        let err = self.err();
+        let Some(r) = sqlx::query("SELECT r.study_id, r.summary_json, s.name, s.spec_toml, s.base_case FROM runs r JOIN studies s ON s.id = r.study_id WHERE r.id = ?")
+            .bind(id)
+            .fetch_optional(&self.pool)
+            .await
+            .map_err(&err)?
+        else {
+            return Ok(None);
+        };
+        let run = self.runs(r.get("study_id")).await?.into_iter().find(|x| x.id == id);
+        Ok(run.map(|run| RunDetail {
+            run,
+            study_name: r.get("name"),
+            spec_toml: r.get("spec_toml"),
+            base_case_toml: r.get("base_case"),
+            summary_json: r.get("summary_json"),
+        }))
+    }
+
+    /// The decimated history of a run as stored (CSV with a header).
+    pub async fn history(&self, run_id: i64) -> Result<Option<String>, StudyError> {
+        let row = sqlx::query("SELECT csv FROM histories WHERE run_id = ?").bind(run_id).fetch_optional(&self.pool).await.map_err(self.err())?;
+        Ok(row.map(|r| r.get("csv")))
     }
 
     /// Deletes a study and everything stored with it.
