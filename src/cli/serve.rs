@@ -21,9 +21,13 @@ pub struct Args {
     /// File whose first line is the bearer token every API request must carry.
     #[arg(long)]
     pub token_file: Option<PathBuf>,
-    /// Data directory: submitted studies name cases in its cases/, and a case reads files only under it.
+    /// Studies directory: submitted studies name cases in its cases/ (as a study file in it would).
     #[arg(long, default_value = "studies")]
-    pub data: PathBuf,
+    pub studies: PathBuf,
+    /// A further directory cases may read files from (repeatable; default: ./data if it exists).
+    /// A case may read files only under these and the studies directory.
+    #[arg(long = "data-dir")]
+    pub data_dirs: Vec<PathBuf>,
     /// Largest request body, bytes (larger bodies get 413).
     #[arg(long, default_value_t = 1 << 20)]
     pub max_body_bytes: usize,
@@ -38,7 +42,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         bind: a.bind,
         jobs: a.jobs,
         token_file: a.token_file,
-        data_dir: a.data,
+        studies_dir: a.studies,
+        data_dirs: if a.data_dirs.is_empty() { [PathBuf::from("data")].into_iter().filter(|d| d.is_dir()).collect() } else { a.data_dirs },
         max_body_bytes: a.max_body_bytes,
         max_queued: a.max_queued,
     };

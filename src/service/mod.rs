@@ -38,8 +38,10 @@ pub struct ServeOptions {
     /// Worker threads for the runs (0: all cores).
     pub jobs: usize,
     pub token_file: Option<PathBuf>,
-    /// The data directory: `cases/` and the files cases read.
-    pub data_dir: PathBuf,
+    /// The studies directory: submitted studies name cases in its `cases/`.
+    pub studies_dir: PathBuf,
+    /// Further directories a case may read files from (O-ring data).
+    pub data_dirs: Vec<PathBuf>,
     /// Largest request body, bytes (larger: 413).
     pub max_body_bytes: usize,
     /// Most jobs waiting in the queue (more: 429).
@@ -86,9 +88,13 @@ fn routes() -> Router<Arc<AppState>> {
 pub fn serve(options: ServeOptions) -> Result<(), ServeError> {
     let token = options.token_file.as_deref().map(auth::read_token).transpose().map_err(ServeError::Usage)?;
     auth::check_bind(&options.bind, token.as_deref()).map_err(ServeError::Usage)?;
-    let data_dir = options.data_dir.canonicalize().map_err(|e| ServeError::Usage(format!("--data {}: {e}", options.data_dir.display())))?;
-    if !data_dir.join("cases").is_dir() {
-        return Err(ServeError::Usage(format!("--data {}: has no cases/ folder (the cases studies name)", options.data_dir.display())));
+    let studies_dir = options.studies_dir.canonicalize().map_err(|e| ServeError::Usage(format!("--studies {}: {e}", options.studies_dir.display())))?;
+    if !studies_dir.join("cases").is_dir() {
+        return Err(ServeError::Usage(format!("--studies {}: has no cases/ folder (the cases studies name)", options.studies_dir.display())));
+    }
+    let mut data_dirs = vec![studies_dir.clone()];
+    for d in &options.data_dirs {
+        data_dirs.push(d.canonicalize().map_err(|e| ServeError::Usage(format!("--data-dir {}: {e}", d.display())))?);
     }
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().map_err(|e| ServeError::Failed(e.to_string()))?;
     runtime.block_on(async move {
@@ -103,7 +109,8 @@ pub fn serve(options: ServeOptions) -> Result<(), ServeError> {
         let state = Arc::new(AppState {
             store,
             db: options.db.clone(),
-            data_dir,
+            studies_dir,
+            data_dirs,
             jobs: options.jobs,
             max_queued: options.max_queued,
             token,

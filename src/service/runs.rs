@@ -48,12 +48,12 @@ async fn recompute(state: &AppState, d: RunDetail) -> ApiResult<String> {
     let spec = StudySpec::parse(&d.spec_toml, &d.study_name)?;
     let path = match state.store.latest_job(&d.study_name).await? {
         Some(j) => PathBuf::from(j.base_case_path),
-        None => state.data_dir.join(&spec.study.base_case),
+        None => state.studies_dir.join(&spec.study.base_case),
     };
-    let data_dir = state.data_dir.clone();
+    let data_dirs = state.data_dirs.clone();
     let id = d.run.id;
     tokio::task::spawn_blocking(move || -> ApiResult<String> {
-        let study = LoadedStudy::from_parts(spec, d.spec_toml, path, d.base_case_toml, Some(&data_dir))?;
+        let study = LoadedStudy::from_parts(spec, d.spec_toml, path, d.base_case_toml, Some(&data_dirs))?;
         let task = RunTask { id, design_index: d.run.design_index, sample_index: d.run.sample_index, design: d.run.design, sample: d.run.sample };
         let outcome = study.simulate(&task);
         outcome.history_csv.map(|(_, csv)| csv).ok_or_else(|| ApiError::not_found(format!("run {id} has no history: {}", outcome.error.unwrap_or_default())))

@@ -24,9 +24,12 @@ pub struct AppState {
     /// The handlers' connection to the store (the worker has its own).
     pub store: Store,
     pub db: PathBuf,
-    /// The server's data directory (canonical): cases are read from its
-    /// `cases/`, and a case may read files only under it.
-    pub data_dir: PathBuf,
+    /// The server's studies directory (canonical): submitted studies name
+    /// cases in its `cases/`, relative to it as a study file in it would.
+    pub studies_dir: PathBuf,
+    /// The directories a case may read files from (canonical): the studies
+    /// directory and the `--data-dir`s.
+    pub data_dirs: Vec<PathBuf>,
     pub jobs: usize,
     pub max_queued: usize,
     pub token: Option<String>,

@@ -59,10 +59,10 @@ fn to_toml(field: &str, value: &Value) -> ApiResult<String> {
     toml::to_string(value).map_err(|e| ApiError::bad_request(field, format!("cannot be written as TOML: {e} (null values are not allowed)")))
 }
 
-/// The base case file a study names: `study.base_case` relative to the data
-/// directory (`cases/ring-fixed-mu035.toml`, as the shipped studies write
-/// it), or a bare case name (`ring-fixed-mu035`) looked up in `cases/`. It
-/// must lie under the data directory.
+/// The base case file a study names: `study.base_case` relative to the
+/// studies directory (`cases/ring-fixed-mu035.toml`, as the shipped studies
+/// write it), or a bare case name (`ring-fixed-mu035`) looked up in
+/// `cases/`. It must lie under the studies directory.
 fn base_case_path(data_dir: &Path, given: &str) -> ApiResult<PathBuf> {
     let field = "study.base_case";
     let bare = !given.contains('/') && !given.contains('\\') && !given.ends_with(".toml");
@@ -74,7 +74,7 @@ fn base_case_path(data_dir: &Path, given: &str) -> ApiResult<PathBuf> {
         names.sort();
         names.join(", ")
     };
-    let outside = || ApiError::bad_request(field, format!("'{given}' is outside the server's data directory: name a case in cases/ ({})", available()));
+    let outside = || ApiError::bad_request(field, format!("'{given}' is outside the server's studies directory: name a case in cases/ ({})", available()));
     if Path::new(given).is_absolute() || Path::new(given).components().any(|c| matches!(c, std::path::Component::ParentDir)) {
         return Err(outside());
     }
@@ -110,18 +110,18 @@ pub async fn prepare(state: &AppState, sub: Submission, kind: JobKind, options: 
         _ => {}
     }
     let (case_path, case_toml) = match sub.case_toml {
-        Some(text) => (state.data_dir.join("cases").join(format!("{name}.inline.toml")), text),
+        Some(text) => (state.studies_dir.join("cases").join(format!("{name}.inline.toml")), text),
         None => {
-            let path = base_case_path(&state.data_dir, &spec.study.base_case.to_string_lossy())?;
+            let path = base_case_path(&state.studies_dir, &spec.study.base_case.to_string_lossy())?;
             let text = std::fs::read_to_string(&path).map_err(|e| ApiError::internal(format!("cannot read {}: {e}", path.display())))?;
             (path, text)
         }
     };
-    let data_dir = state.data_dir.clone();
+    let data_dirs = state.data_dirs.clone();
     let (study_toml, path, text) = (sub.study_toml.clone(), case_path.clone(), case_toml.clone());
     let opts = options.clone();
     let loaded = tokio::task::spawn_blocking(move || -> ApiResult<LoadedStudy> {
-        let loaded = LoadedStudy::from_parts(spec, study_toml, path, text, Some(&data_dir))?;
+        let loaded = LoadedStudy::from_parts(spec, study_toml, path, text, Some(&data_dirs))?;
         if kind == JobKind::Optimize {
             let o = crate::study::optimizer::OptimizeOptions { budget: opts.budget, batch: opts.batch, seed: opts.seed, ..Default::default() };
             crate::study::optimizer::resolve(&loaded, &o)?;
@@ -151,7 +151,7 @@ pub async fn prepare(state: &AppState, sub: Submission, kind: JobKind, options: 
 }
 
 /// The study a job runs, rebuilt from the texts it was queued with.
-pub fn load_job(job: &crate::study::jobs::Job, data_dir: &Path) -> Result<LoadedStudy, crate::study::StudyError> {
+pub fn load_job(job: &crate::study::jobs::Job, data_dirs: &[PathBuf]) -> Result<LoadedStudy, crate::study::StudyError> {
     let spec = StudySpec::parse(&job.spec_toml, &format!("job {}", job.id))?;
-    LoadedStudy::from_parts(spec, job.spec_toml.clone(), PathBuf::from(&job.base_case_path), job.base_case_toml.clone(), Some(data_dir))
+    LoadedStudy::from_parts(spec, job.spec_toml.clone(), PathBuf::from(&job.base_case_path), job.base_case_toml.clone(), Some(data_dirs))
 }

@@ -65,7 +65,7 @@ pub fn run_worker(state: Arc<AppState>, wake: std::sync::mpsc::Receiver<()>) {
 }
 
 fn run_job(state: &AppState, job: &Job, cancel: &Cancel) -> Result<(), StudyError> {
-    let study = load_job(job, &state.data_dir)?;
+    let study = load_job(job, &state.data_dirs)?;
     match job.kind {
         JobKind::Run => {
             let options = RunOptions { db: state.db.clone(), jobs: state.jobs, retry_failed: false, cancel: cancel.clone() };

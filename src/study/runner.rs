@@ -59,21 +59,21 @@ impl LoadedStudy {
 
     /// A study from its text and its base case's (a service's submission).
     /// `base_case_path` places the case: the files it names are read relative
-    /// to its folder. With `confine`, every such file must lie under that
-    /// folder (after resolving `..` and links), or the study is refused
-    /// before any of them is read.
+    /// to its folder. With `confine`, every such file must lie under one of
+    /// those folders (after resolving `..` and links), or the study is
+    /// refused before any of them is read.
     pub fn from_parts(
         spec: StudySpec,
         spec_text: String,
         base_case_path: PathBuf,
         base_case_text: String,
-        confine: Option<&Path>,
+        confine: Option<&[PathBuf]>,
     ) -> Result<Self, StudyError> {
         let plan = plan(&spec)?;
         let mut study = Self { spec, spec_text, base_case_path, base_case_text, plan, inputs: Vec::new(), notes: Vec::new() };
-        if let Some(root) = confine {
+        if let Some(roots) = confine {
             for f in study.input_files()? {
-                within(root, &f)?;
+                within(roots, &f)?;
             }
         }
         study.inputs = study.read_inputs()?;
@@ -230,25 +230,23 @@ impl LoadedStudy {
     }
 }
 
-/// Refuses a file outside `root` (a case that names `../../etc/passwd` or an
-/// absolute path on a server): `root` and the file are compared after
-/// resolving `..` and symbolic links. A file that does not exist is left to
-/// the reader, which names it.
-pub fn within(root: &Path, file: &Path) -> Result<(), StudyError> {
+/// Refuses a file outside every one of `roots` (a case that names
+/// `../../etc/passwd` or an absolute path on a server): roots and file are
+/// compared after resolving `..` and symbolic links. A file that does not
+/// exist is judged by its path's own components, and left to its reader.
+pub fn within(roots: &[PathBuf], file: &Path) -> Result<(), StudyError> {
     let outside = || {
+        let dirs: Vec<String> = roots.iter().map(|r| r.display().to_string()).collect();
         StudyError::invalid(
             "case input file",
-            format!("'{}' is outside the data directory {}: a case may only read files under it", file.display(), root.display()),
+            format!("'{}' is outside the data directories ({}): a case may only read files under them", file.display(), dirs.join(", ")),
         )
     };
-    let root = root.canonicalize().map_err(|e| StudyError::Io { path: root.display().to_string(), message: e.to_string() })?;
+    let roots: Vec<PathBuf> = roots.iter().filter_map(|r| r.canonicalize().ok()).collect();
     match file.canonicalize() {
-        Ok(f) if f.starts_with(&root) => Ok(()),
+        Ok(f) if roots.iter().any(|r| f.starts_with(r)) => Ok(()),
         Ok(_) => Err(outside()),
-        // Not there: judge the path's own components.
-        Err(_) if file.components().any(|c| matches!(c, std::path::Component::ParentDir)) || (file.is_absolute() && !file.starts_with(&root)) => {
-            Err(outside())
-        }
+        Err(_) if file.is_absolute() || file.components().any(|c| matches!(c, std::path::Component::ParentDir)) => Err(outside()),
         Err(_) => Ok(()),
     }
 }
