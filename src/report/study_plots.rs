@@ -254,3 +254,39 @@ pub fn write_fit_plot(dir: &Path, data: &crate::fit::OringData, model: &crate::f
     root.present()?;
     save_both(&path)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::aggregate::DesignResult;
+    use crate::study::expand::Assignment;
+    use crate::study::metrics::MetricValues;
+
+    fn entry(i: i64, life: f64, force: f64) -> ParetoEntry {
+        let metrics = MetricValues(vec![(Metric::LifeDrops, Some(life)), (Metric::PeakContactForceN, Some(force))]);
+        let design = DesignResult { design_index: i, parameters: Assignment(vec![]), metrics, complete: true, failed_runs: 0, violations: vec![], feasible: true };
+        ParetoEntry { design, x: Some(life), y: Some(force), rank: Some(0), on_front: true }
+    }
+
+    /// Lives of 1, 100 and 1e4 drops lie equally spaced on the plot: a log
+    /// axis (on a linear one the first two would sit together at zero).
+    #[test]
+    fn the_pareto_plot_puts_life_on_a_log_axis() {
+        let dir = tempfile::tempdir().unwrap();
+        let entries = [entry(0, 1.0, 1000.0), entry(1, 100.0, 2000.0), entry(2, 1e4, 3000.0)];
+        write_pareto_plot(dir.path(), "t", &entries, Metric::LifeDrops, Metric::PeakContactForceN).unwrap();
+        let svg = std::fs::read_to_string(dir.path().join("pareto.svg")).unwrap();
+        assert!(svg.contains("life_drops (log scale)"));
+        // The front's three markers, in drawing order (the legend's comes after).
+        let mut cx: Vec<f64> = svg
+            .split("<circle")
+            .skip(1)
+            .filter(|c| c.contains("r=\"6\""))
+            .filter_map(|c| c.split("cx=\"").nth(1)?.split('"').next()?.parse().ok())
+            .take(3)
+            .collect();
+        cx.sort_by(f64::total_cmp);
+        let (a, b) = (cx[1] - cx[0], cx[2] - cx[1]);
+        assert!((a - b).abs() < 0.02 * b, "spacings {a} and {b} of 1, 100, 1e4 drops");
+    }
+}
