@@ -8,6 +8,7 @@ mod fit_oring;
 mod modes;
 mod optimize;
 mod rainflow;
+mod scale_out;
 mod serve;
 mod sfd_coefficients;
 mod simulate;

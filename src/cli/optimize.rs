@@ -34,6 +34,11 @@ pub struct Args {
     /// No progress bar or per-iteration lines.
     #[arg(long)]
     pub quiet: bool,
+    /// Store the next batch's designs (with pending runs) and stop, instead of
+    /// simulating them: run them with `study shard … --from DB`, merge, and
+    /// propose again (README, "Beyond one machine").
+    #[arg(long)]
+    pub propose_only: bool,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -42,7 +47,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         eprintln!("note: {n}");
     }
     let name = study.spec.study.name.clone();
-    let options = OptimizeOptions { db: a.db.db.clone(), jobs: a.jobs, budget: a.budget, batch: a.batch, seed: a.seed, cancel: Default::default() };
+    let options = OptimizeOptions {
+        db: a.db.db.clone(),
+        jobs: a.jobs,
+        budget: a.budget,
+        batch: a.batch,
+        seed: a.seed,
+        propose_only: a.propose_only,
+        ..Default::default()
+    };
     let (_, resolved) = catcher::study::optimizer::resolve(&study, &options)?;
     let goal = study.spec.goals()?[0];
     println!(
@@ -72,7 +85,20 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             }
         }
     };
-    let report = optimize_study(&study, &options, &mut on_event)?;
+    let report = match optimize_study(&study, &options, &mut on_event) {
+        Err(catcher::study::StudyError::Proposed { designs, runs, .. }) => {
+            bar.finish_and_clear();
+            let db = a.db.db.display();
+            let file = a.study.display();
+            println!("proposed {designs} design(s): {runs} run(s) pending in {db}");
+            println!("  run them in N shards:  catcher study shard {file} --index I --of N --db shard-I.db --from {db}");
+            println!("  (or on Slurm:          catcher study slurm {file} --array N --from {db})");
+            println!("  merge them:            catcher study merge --into {db} shard-*.db");
+            println!("  then propose again:    catcher study optimize {file} --db {db} --propose-only");
+            return Ok(());
+        }
+        r => r?,
+    };
     bar.finish_and_clear();
     println!(
         "{}: {} evaluations ({} from the store, {} runs simulated now, {} failed) in {:.1} s",

@@ -57,6 +57,14 @@ pub enum StudyCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Run one slice of a study's runs into its own store (a Slurm array task).
+    Shard(super::scale_out::ShardArgs),
+    /// Merge shard stores into one; reports missing runs (exit 3 if any).
+    Merge(super::scale_out::MergeArgs),
+    /// Write a Slurm array job (one shard per task), its merge job and a submit helper.
+    Slurm(super::scale_out::SlurmArgs),
+    /// Write a study into Optuna's storage (SQLite) for optuna-dashboard and optuna.load_study.
+    ExportOptuna(super::scale_out::ExportOptunaArgs),
     /// Delete a study and its runs.
     Delete {
         name: String,
@@ -118,7 +126,7 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
                 bar.set_length(todo as u64);
                 bar.set_position(done as u64);
             };
-            let options = RunOptions { db: db.db.clone(), jobs, retry_failed, cancel: Default::default() };
+            let options = RunOptions { db: db.db.clone(), jobs, retry_failed, ..Default::default() };
             let report = run_study(&loaded, &options, &progress)?;
             bar.finish_and_clear();
             println!(
@@ -154,6 +162,10 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
             Ok(())
         }
         StudyCommand::Optimize(a) => super::optimize::run(a),
+        StudyCommand::Shard(a) => super::scale_out::shard(a),
+        StudyCommand::Merge(a) => super::scale_out::merge_cmd(a),
+        StudyCommand::Slurm(a) => super::scale_out::slurm(a),
+        StudyCommand::ExportOptuna(a) => super::scale_out::export(a),
         StudyCommand::List { db } => {
             if !db.db.exists() {
                 println!("no studies ({} does not exist)", db.db.display());

@@ -3,6 +3,7 @@
 mod convergence_plot;
 mod drop_plots;
 mod history_csv;
+pub mod optuna;
 mod png;
 mod study_plots;
 

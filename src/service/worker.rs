@@ -68,7 +68,7 @@ fn run_job(state: &AppState, job: &Job, cancel: &Cancel) -> Result<(), StudyErro
     let study = load_job(job, &state.data_dirs)?;
     match job.kind {
         JobKind::Run => {
-            let options = RunOptions { db: state.db.clone(), jobs: state.jobs, retry_failed: false, cancel: cancel.clone() };
+            let options = RunOptions { db: state.db.clone(), jobs: state.jobs, cancel: cancel.clone(), ..Default::default() };
             let report = run_study(&study, &options, &|_, _| {})?;
             if !report.complete {
                 return Err(StudyError::Query(format!(
@@ -82,7 +82,7 @@ fn run_job(state: &AppState, job: &Job, cancel: &Cancel) -> Result<(), StudyErro
         JobKind::Optimize => {
             let o = &job.options;
             let options =
-                OptimizeOptions { db: state.db.clone(), jobs: state.jobs, budget: o.budget, batch: o.batch, seed: o.seed, cancel: cancel.clone() };
+                OptimizeOptions { db: state.db.clone(), jobs: state.jobs, budget: o.budget, batch: o.batch, seed: o.seed, cancel: cancel.clone(), ..Default::default() };
             optimize_study(&study, &options, &mut |_| {})?;
             Ok(())
         }

@@ -22,6 +22,9 @@ pub enum StudyError {
     Query(String),
     #[error("study '{0}' was cancelled; its finished runs are kept, and running it again resumes")]
     Cancelled(String),
+    /// `study optimize --propose-only` stored the next batch and stopped.
+    #[error("study '{study}': the optimiser proposed {designs} design(s) with {runs} run(s) to simulate; run them (e.g. in shards), merge, and propose again")]
+    Proposed { study: String, designs: usize, runs: usize },
 }
 
 impl StudyError {

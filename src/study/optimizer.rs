@@ -47,6 +47,10 @@ pub struct OptimizeOptions {
     pub seed: Option<u64>,
     /// Stops the optimisation after the runs in flight ([`StudyError::Cancelled`]).
     pub cancel: Cancel,
+    /// Store the next batch's designs with pending runs and stop
+    /// ([`StudyError::Proposed`]) instead of simulating them: the batches of
+    /// a sharded optimisation (run elsewhere, merged, proposed again).
+    pub propose_only: bool,
 }
 
 /// The settings a run resolved to.
@@ -165,6 +169,7 @@ struct StudyProblem<'a, 'e> {
     study_id: i64,
     jobs: usize,
     cancel: Cancel,
+    propose_only: bool,
     transform: Transform,
     senses: Senses,
     runtime: tokio::runtime::Runtime,
@@ -178,6 +183,8 @@ struct ProblemState {
     next_index: usize,
     reused: usize,
     simulated_runs: usize,
+    /// (designs, runs) of the batch `propose_only` stored and stopped at.
+    proposed: Option<(usize, usize)>,
 }
 
 impl StudyProblem<'_, '_> {
@@ -206,12 +213,15 @@ impl StudyProblem<'_, '_> {
         let new: Vec<Assignment> = wanted.iter().skip(n_stored.saturating_sub(first)).cloned().collect();
         let range = first as i64..(first + points.len()) as i64;
         let events = self.events;
-        let (runs, simulated, pending_designs) = self.runtime.block_on(async {
+        let runs = self.runtime.block_on(async {
             if !new.is_empty() {
                 self.store.append_designs(self.study_id, n_stored, &new, &self.study.plan.samples).await?;
             }
             let tasks: Vec<_> = self.store.pending(self.study_id, false).await?.into_iter().filter(|t| range.contains(&t.design_index)).collect();
             let pending_designs: std::collections::HashSet<i64> = tasks.iter().map(|t| t.design_index).collect();
+            if self.propose_only && !tasks.is_empty() {
+                return Ok::<_, StudyError>((Vec::new(), 0, pending_designs, tasks.len()));
+            }
             let progress = |done: usize, todo: usize| {
                 if let Ok(mut f) = events.lock() {
                     f(OptimizeEvent::Runs(done, todo));
@@ -219,8 +229,13 @@ impl StudyProblem<'_, '_> {
             };
             let (finished, _) = if tasks.is_empty() { (0, 0) } else { execute(&self.store, self.study, tasks, self.jobs, &progress, None, &self.cancel).await? };
             let runs: Vec<_> = self.store.runs(self.study_id).await?.into_iter().filter(|r| range.contains(&r.design_index)).collect();
-            Ok::<_, StudyError>((runs, finished, pending_designs))
+            Ok::<_, StudyError>((runs, finished, pending_designs, 0))
         })?;
+        let (runs, simulated, pending_designs, proposed_runs) = (runs.0, runs.1, runs.2, runs.3);
+        if proposed_runs > 0 {
+            st.proposed = Some((pending_designs.len(), proposed_runs));
+            return Err(StudyError::Proposed { study: self.study.spec.study.name.clone(), designs: pending_designs.len(), runs: proposed_runs });
+        }
         if self.cancel.is_cancelled() {
             return Err(StudyError::Cancelled(self.study.spec.study.name.clone()));
         }
@@ -384,10 +399,11 @@ pub fn optimize_study(
         study_id,
         jobs: options.jobs,
         cancel: options.cancel.clone(),
+        propose_only: options.propose_only,
         transform: transform.clone(),
         senses,
         runtime,
-        state: Mutex::new(ProblemState { stored, next_index: 0, reused: 0, simulated_runs: 0 }),
+        state: Mutex::new(ProblemState { stored, next_index: 0, reused: 0, simulated_runs: 0, proposed: None }),
         events: &events,
     };
     let settings = Settings {
@@ -422,8 +438,13 @@ pub fn optimize_study(
         }
         worker.join().map_err(|_| StudyError::Query("the optimiser thread panicked".into()))
     })?;
+    let proposed = problem.state.lock().ok().and_then(|s| s.proposed);
     let trace: Trace = trace.map_err(|e| match e {
         _ if options.cancel.is_cancelled() => StudyError::Cancelled(spec.study.name.clone()),
+        _ if proposed.is_some() => {
+            let (designs, runs) = proposed.unwrap_or_default();
+            StudyError::Proposed { study: spec.study.name.clone(), designs, runs }
+        }
         OptimizeError::Problem(m) => StudyError::Query(m),
         other => StudyError::invalid("optimizer", other.to_string()),
     })?;

@@ -266,14 +266,42 @@ impl Cancel {
     }
 }
 
+/// One of `count` disjoint slices of a study's runs (`catcher study shard`):
+/// the runs whose position in the run list, design_index × samples +
+/// sample_index, is `index` modulo `count`. Round-robin over the list puts
+/// the runs of each design (alike in cost) into different slices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Slice {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Slice {
+    pub fn new(index: usize, count: usize) -> Result<Self, StudyError> {
+        if count == 0 || index >= count {
+            return Err(StudyError::Query(format!("--index {index} --of {count}: need --of ≥ 1 and 0 ≤ --index < --of")));
+        }
+        Ok(Self { index, count })
+    }
+
+    pub fn holds(&self, design_index: i64, sample_index: i64, samples: usize) -> bool {
+        ((design_index as usize) * samples + sample_index as usize) % self.count == self.index
+    }
+}
+
 /// How to run a study.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     pub db: PathBuf,
     /// Worker threads (0: all cores).
     pub jobs: usize,
     pub retry_failed: bool,
     pub cancel: Cancel,
+    /// Run only this slice of the runs (a shard store).
+    pub slice: Option<Slice>,
+    /// Take the study's registration (design points and runs) from this
+    /// store first: how a shard gets an optimiser's proposed batch.
+    pub from: Option<PathBuf>,
 }
 
 /// What a study run did.
@@ -306,20 +334,34 @@ pub fn run_study(study: &LoadedStudy, options: &RunOptions, progress: Progress) 
 
 async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress<'_>) -> Result<RunReport, StudyError> {
     let started = Instant::now();
-    if study.spec.optimizer.is_some() {
+    let name = &study.spec.study.name;
+    if study.spec.optimizer.is_some() && options.from.is_none() {
         return Err(StudyError::invalid(
             "optimizer",
-            format!("study '{}' has an [optimizer] section: run it with `catcher study optimize`", study.spec.study.name),
+            format!(
+                "study '{name}' has an [optimizer] section: run it with `catcher study optimize` \
+                 (or shard its proposed batch with `catcher study shard … --from STORE`)"
+            ),
         ));
     }
     let store = Store::open(&options.db).await?;
-    let name = &study.spec.study.name;
-    let id = store.register(name, &study.spec_text, &study.hash(), &study.base_case_text, &study.plan).await?;
+    let id = match &options.from {
+        Some(from) => {
+            super::merge::merge_study(&store, from, name).await?;
+            store.study(name).await?.id
+        }
+        None => store.register(name, &study.spec_text, &study.hash(), &study.base_case_text, &study.plan).await?,
+    };
+    let samples = study.plan.samples.len();
+    if let Some(s) = options.slice {
+        store.set_shard(id, s, samples).await?;
+    }
     if options.retry_failed {
         store.reset_failed(id).await?;
     }
-    let total = study.plan.n_runs();
-    let todo = store.pending(id, false).await?.len();
+    let in_slice = |d: i64, s: i64| options.slice.is_none_or(|slice| slice.holds(d, s, samples));
+    let total = store.runs(id).await?.iter().filter(|r| in_slice(r.design_index, r.sample_index)).count();
+    let todo = store.pending(id, false).await?.iter().filter(|t| in_slice(t.design_index, t.sample_index)).count();
     // Claim a few runs per worker at a time, so processes on one study (on
     // one machine or a shared disk) split the work; renew their leases while
     // simulating (execute's writer); a dead process's runs are reclaimed.
@@ -332,7 +374,7 @@ async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress
             store.release(id, &owner).await?;
             return Err(StudyError::Cancelled(name.clone()));
         }
-        let tasks = store.claim(id, &owner, false, 2 * workers, LEASE_S).await?;
+        let tasks = store.claim(id, &owner, false, 2 * workers, LEASE_S, options.slice.map(|s| (s, samples))).await?;
         if tasks.is_empty() {
             break;
         }
@@ -342,7 +384,10 @@ async fn run_async(study: &LoadedStudy, options: &RunOptions, progress: Progress
         finished += f;
         failed += e;
     }
-    let complete = store.finish_if_complete(id).await?;
+    let complete = match options.slice {
+        None => store.finish_if_complete(id).await?,
+        Some(_) => store.pending(id, false).await?.iter().all(|t| !in_slice(t.design_index, t.sample_index)),
+    };
     let (held_elsewhere, other_owner) = store.held_elsewhere(id, &owner).await?;
     Ok(RunReport {
         study: name.clone(),

@@ -318,7 +318,17 @@ impl Store {
     /// statement (two processes never claim the same run): pending runs,
     /// failed ones when `retry_failed`, and running ones whose owner's lease
     /// ran out or whose owner is a process of this host that is gone.
-    pub async fn claim(&self, study_id: i64, owner: &Owner, retry_failed: bool, limit: usize, lease_s: f64) -> Result<Vec<RunTask>, StudyError> {
+    /// With `slice`, only the runs of that slice (with the study's samples per design).
+    pub async fn claim(
+        &self,
+        study_id: i64,
+        owner: &Owner,
+        retry_failed: bool,
+        limit: usize,
+        lease_s: f64,
+        slice: Option<(super::runner::Slice, usize)>,
+    ) -> Result<Vec<RunTask>, StudyError> {
+        let in_slice = slice.map_or(String::new(), |(s, samples)| format!(" AND ((design_index * {samples} + sample_index) % {}) = {}", s.count, s.index));
         let err = self.err();
         let now = unix_now();
         // One write transaction, the lock taken first: no other process claims
@@ -334,12 +344,12 @@ impl Store {
             .collect();
         let dead: Vec<String> = holders.into_iter().filter(|h| owner.knows_dead(h)).collect();
         let dead_json = serde_json::to_string(&dead).unwrap_or_else(|_| "[]".into());
-        let ids: Vec<i64> = sqlx::query(
+        let ids: Vec<i64> = sqlx::query(&format!(
             "UPDATE runs SET status = 'running', owner = ?, lease_until = ?, started_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') \
              WHERE id IN (SELECT id FROM runs WHERE study_id = ? AND (status = 'pending' OR (? AND status = 'failed') \
-               OR (status = 'running' AND (lease_until IS NULL OR lease_until < ? OR owner IN (SELECT value FROM json_each(?))))) \
+               OR (status = 'running' AND (lease_until IS NULL OR lease_until < ? OR owner IN (SELECT value FROM json_each(?))))){in_slice} \
                ORDER BY design_index, sample_index LIMIT ?) RETURNING id",
-        )
+        ))
         .bind(&owner.0)
         .bind(now + lease_s)
         .bind(study_id)

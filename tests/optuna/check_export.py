@@ -1,0 +1,33 @@
+"""Optuna's reading of `catcher study export-optuna` (tests/scale_out.rs runs it).
+
+    python check_export.py OPTUNA.db STUDY EXPECTED_JSON
+
+EXPECTED_JSON: {"front": [design indices on catcher's feasible Pareto front],
+"params": [[design_index, [[path, value], ...]], ...]}. Exit 0 when
+optuna.load_study sees the same trials, parameter values and best trials.
+"""
+import json
+import math
+import sys
+
+import optuna
+
+db, name, expected = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+optuna.logging.set_verbosity(optuna.logging.WARNING)
+study = optuna.load_study(study_name=name, storage=f"sqlite:///{db}")
+trials = study.get_trials(deepcopy=False)
+print(f"optuna {optuna.__version__} sees {len(trials)} trials, directions {[d.name for d in study.directions]}")
+print(f"optuna sees {len(trials)} trials")
+assert len(trials) == len(expected["params"]), (len(trials), len(expected["params"]))
+by_index = {t.user_attrs["design_index"]: t for t in trials}
+for index, params in expected["params"]:
+    t = by_index[index]
+    assert t.state == optuna.trial.TrialState.COMPLETE, (index, t.state)
+    for path, value in params:
+        got = t.params[path]
+        assert math.isclose(got, value, rel_tol=1e-12), (index, path, got, value)
+        assert t.distributions[path].low <= got <= t.distributions[path].high
+best = sorted(t.user_attrs["design_index"] for t in study.best_trials)
+print(f"best trials (designs): {best}; catcher's front: {sorted(expected['front'])}")
+assert best == sorted(expected["front"]), (best, expected["front"])
+print("ok")
