@@ -293,3 +293,50 @@ fn the_optuna_export_round_trips() {
     assert!(log.contains("optuna sees 4 trials"), "{log}");
     assert_eq!(front_designs.len(), 1, "the limit leaves one design on the feasible front: {front_designs:?}");
 }
+
+/// The generated scripts submitted for real to a one-node Slurm cluster
+/// (Debian's slurmctld/slurmd/munge, started by tests/slurm/single-node.sh;
+/// `.ci/run` installs them). Skipped, with the reason printed, where they are
+/// not installed or the test is not root (the daemons run as root here).
+#[test]
+fn the_slurm_scripts_run_on_a_one_node_cluster() {
+    let root = Command::new("id").arg("-u").output().is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
+    let installed = ["/usr/sbin/slurmctld", "/usr/sbin/slurmd", "/usr/sbin/munged", "/usr/bin/sbatch"].iter().all(|p| Path::new(p).exists());
+    if !root || !installed {
+        eprintln!("SKIPPED the_slurm_scripts_run_on_a_one_node_cluster: {}", if root { "slurmctld, slurmd, munge or sbatch not installed (apt-get install slurmctld slurmd slurm-client munge)" } else { "not root" });
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cluster = dir.path().join("cluster");
+    let up = Command::new("bash").args(["tests/slurm/single-node.sh", "start", p(&cluster)]).output().unwrap();
+    assert!(up.status.success(), "the one-node cluster did not start: {}", String::from_utf8_lossy(&up.stderr));
+    struct Stop(PathBuf);
+    impl Drop for Stop {
+        fn drop(&mut self) {
+            let _ = Command::new("bash").args(["tests/slurm/single-node.sh", "stop", self.0.to_str().unwrap()]).output();
+        }
+    }
+    let _stop = Stop(cluster.clone());
+    let conf = cluster.join("slurm.conf");
+
+    let study = short_study(dir.path(), "sf-sbatch", "0.05");
+    let out_dir = dir.path().join("slurm");
+    let db = dir.path().join("merged.db");
+    ok(&["study", "slurm", p(&study), "--array", "2", "--partition", "debug", "--time", "00:10:00", "--cpus-per-task", "1", "--out", p(&out_dir), "--db", p(&db)]);
+    let submit = Command::new("bash").arg(out_dir.join("submit.sh")).env("SLURM_CONF", &conf).output().unwrap();
+    assert!(submit.status.success(), "submit.sh: {}", String::from_utf8_lossy(&submit.stderr));
+    let started = std::time::Instant::now();
+    loop {
+        let q = Command::new("squeue").args(["-h", "-o", "%i %T"]).env("SLURM_CONF", &conf).output().unwrap();
+        if String::from_utf8_lossy(&q.stdout).trim().is_empty() {
+            break;
+        }
+        assert!(started.elapsed().as_secs() < 180, "the jobs did not finish: {}", String::from_utf8_lossy(&q.stdout));
+        std::thread::sleep(std::time::Duration::from_millis(500));
+    }
+    let merge_log = std::fs::read_to_string(out_dir.join("logs/merge.out")).unwrap_or_default();
+    assert!(merge_log.contains("8 runs added") && merge_log.contains("complete"), "the merge job ran after the array: {merge_log}");
+    let single = dir.path().join("single.db");
+    ok(&["study", "run", p(&study), "--db", p(&single), "--quiet"]);
+    assert_eq!(runs(&db, "sf-sbatch"), runs(&single, "sf-sbatch"));
+}
