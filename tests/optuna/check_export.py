@@ -31,3 +31,38 @@ best = sorted(t.user_attrs["design_index"] for t in study.best_trials)
 print(f"best trials (designs): {best}; catcher's front: {sorted(expected['front'])}")
 assert best == sorted(expected["front"]), (best, expected["front"])
 print("ok")
+
+# optuna-dashboard, where installed, serves the same study.
+try:
+    import optuna_dashboard  # noqa: F401
+except ImportError:
+    print("optuna-dashboard not installed: its check is skipped")
+    sys.exit(0)
+import os
+import socket
+import subprocess
+import time
+import urllib.request
+
+with socket.socket() as s:
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+exe = os.path.join(os.path.dirname(sys.executable), "optuna-dashboard")
+server = subprocess.Popen([exe, f"sqlite:///{db}", "--host", "127.0.0.1", "--port", str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+try:
+    for _ in range(100):
+        try:
+            summaries = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/api/studies"))
+            break
+        except OSError:
+            time.sleep(0.1)
+    else:
+        raise SystemExit("optuna-dashboard did not answer")
+    sid = next(s["study_id"] for s in summaries["study_summaries"] if s["study_name"] == name)
+    detail = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/api/studies/{sid}"))
+    shown = len(detail["trials"])
+    print(f"optuna-dashboard shows study {name} with {shown} trials")
+    assert shown == len(expected["params"]), shown
+finally:
+    server.terminate()
+    server.wait()
