@@ -5,6 +5,7 @@ mod bench;
 mod bench_optimizer;
 mod calibrate;
 mod fit_oring;
+mod hill;
 mod modes;
 mod optimize;
 mod rainflow;
@@ -12,6 +13,7 @@ mod scale_out;
 mod serve;
 mod sfd_coefficients;
 mod simulate;
+mod spectrum;
 mod study;
 mod thermal_network;
 mod wfs_static;
@@ -62,6 +64,10 @@ pub enum Command {
     WfsStatic(wfs_static::Args),
     /// The design-optimisation service: HTTP API, job queue and web page on the study store.
     Serve(serve::Args),
+    /// Spectra of a drop (displacement, contact force, full spectrum) and its waterfall (Figs. 106, 113).
+    Spectrum(spectrum::Args),
+    /// Mathieu–Hill stability chart of the rotor bouncing on its AB (section 7.3, eqs. 114–125).
+    Hill(hill::Args),
 }
 
 /// Bad command-line input (exit status 2).
@@ -104,6 +110,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::OringSynthetic(a) => fit_oring::synthetic(a),
         Command::WfsStatic(a) => wfs_static::run(a),
         Command::Serve(a) => serve::run(a),
+        Command::Spectrum(a) => spectrum::run(a),
+        Command::Hill(a) => hill::run(a),
     }
 }
 

@@ -5,12 +5,14 @@ mod drop_plots;
 mod history_csv;
 pub mod optuna;
 mod png;
+mod spectrum_plots;
 mod study_plots;
 
 pub use convergence_plot::{Series, write_convergence_plot};
 pub use drop_plots::{write_damage_plots, write_drop_plots};
-pub use history_csv::write_history_csv;
+pub use history_csv::{parse_history_csv, write_history_csv};
 pub use png::svg_to_png;
+pub use spectrum_plots::{write_hill_plot, write_spectrum_plot, write_waterfall_plot};
 pub use study_plots::{write_fit_plot, write_map_plots, write_pareto_plot};
 
 use std::path::Path;

@@ -1,0 +1,98 @@
+//! Chapter VII tools: `catcher spectrum` on drops and `catcher hill`, the
+//! Mathieu–Hill stability chart, against the text's numbers.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn catcher(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_catcher")).args(args).output().unwrap()
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = catcher(args);
+    assert!(out.status.success(), "catcher {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn p(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// Section 7.3: with the measured 55.94 Hz and 30 % of each revolution out of
+/// contact, the rig is parametrically unstable where it whirled (½X while
+/// passing 5700 rpm, 1X near 3000 rpm) and stable between.
+#[test]
+fn hill_finds_the_rigs_whirls_at_its_natural_frequency() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = json(&["hill", "studies/cases/ring-fixed-mu035.toml", "--natural-frequency-hz", "55.94", "--speeds-rpm", "5700,3000,4200", "--out", p(dir.path()), "--json"]);
+    let point = |rpm: f64| r["points"].as_array().unwrap().iter().find(|x| x["speed_rpm"].as_f64() == Some(rpm)).unwrap().clone();
+    assert_eq!(point(5700.0)["stable"], false, "{}", point(5700.0));
+    assert_eq!(point(3000.0)["stable"], false, "{}", point(3000.0));
+    assert_eq!(point(4200.0)["stable"], true, "{}", point(4200.0));
+    let bands: Vec<(f64, f64)> = r["unstable_speed_ratio_bands"].as_array().unwrap().iter().map(|b| (b[0].as_f64().unwrap(), b[1].as_f64().unwrap())).collect();
+    let inside = |x: f64| bands.iter().any(|(lo, hi)| *lo <= x && x <= *hi);
+    assert!(inside(1.7) && inside(1.0 / 1.19), "the text's 1.7 ω_n and ω_n/1.19 are in tongues: {bands:?}");
+    assert!(!inside(1.25) && !inside(2.5));
+    // The text's α of eq. 125: 0.7 ω_n²/ω².
+    let alpha = point(5700.0)["alpha"].as_f64().unwrap();
+    let s = point(5700.0)["speed_ratio"].as_f64().unwrap();
+    assert!((alpha - 0.7 / (s * s)).abs() < 1e-12);
+    for f in ["hill.svg", "hill.png", "hill.json"] {
+        assert!(dir.path().join(f).exists(), "{f}");
+    }
+}
+
+/// Without --natural-frequency-hz, hill measures it as the text did, from a
+/// 0 rpm drop: the same number `catcher spectrum` reads off that drop.
+#[test]
+fn hill_measures_the_natural_frequency_from_a_0_rpm_drop() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = "studies/cases/ring-fixed-mu035.toml";
+    let r = json(&["hill", case, "--out", p(&dir.path().join("hill")), "--json"]);
+    let fn_hz = r["natural_frequency_hz"].as_f64().unwrap();
+    let run = dir.path().join("bounce");
+    let out = catcher(&["simulate", case, "--out", p(&run), "--quiet", "--set", "drop.speed_rpm=0", "--set", "drop.duration_s=0.6"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = json(&["spectrum", p(&run), "--from-s", "0.2", "--json"]);
+    assert!((s["dominant_frequency_hz"].as_f64().unwrap() - fn_hz).abs() < 1e-6 * fn_hz, "{fn_hz} vs {}", s["dominant_frequency_hz"]);
+    assert!((20.0..500.0).contains(&fn_hz), "a rotor bouncing on its AB: {fn_hz} Hz");
+}
+
+/// The full spectrum's whirl frequency against eq. 113's time-domain whirl
+/// (the `whirl_hz` history column): two independent readings of one orbit.
+#[test]
+fn the_full_spectrum_reads_the_backward_whirl_of_eq_113() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("drop");
+    let out = catcher(&["simulate", "studies/cases/ring-fixed-mu035.toml", "--out", p(&run), "--quiet", "--set", "drop.duration_s=0.35"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = json(&["spectrum", p(&run), "--from-s", "0.1", "--node", "0", "--waterfall", "--segment-s", "0.1", "--json"]);
+    assert_eq!(s["bearing"], "left");
+    let whirl = s["whirl_frequency_hz"].as_f64().unwrap();
+    let resolution = s["resolution_hz"].as_f64().unwrap();
+    let csv = std::fs::read_to_string(run.join("history.csv")).unwrap();
+    let cols = catcher::report::parse_history_csv(&csv).unwrap();
+    let get = |n: &str| cols.iter().find(|(h, _)| h == n).unwrap().1.clone();
+    let (t, w) = (get("time_s"), get("left_whirl_hz"));
+    let span: Vec<f64> = t.iter().zip(&w).filter(|(t, _)| **t >= 0.1).map(|(_, w)| *w).collect();
+    let mean = span.iter().sum::<f64>() / span.len() as f64;
+    assert!(whirl < 0.0, "backward whirl: {whirl}");
+    assert!((whirl - mean).abs() < 1.5 * resolution, "full spectrum {whirl} Hz vs eq. 113 mean {mean} Hz (resolution {resolution})");
+    for f in ["spectrum.svg", "spectrum.png", "spectrum.csv", "waterfall.svg", "waterfall.png", "waterfall.csv"] {
+        assert!(run.join(f).exists(), "{f}");
+    }
+    // Bad input names the option.
+    for (args, field) in [
+        (vec!["spectrum", p(&run), "--window", "kaiser"], "--window"),
+        (vec!["spectrum", p(&run), "--node", "5"], "--node"),
+        (vec!["spectrum", p(&run), "--from-s", "9"], "--from-s"),
+        (vec!["hill", "studies/cases/ring-fixed-mu035.toml", "--loose-fraction", "1.5", "--natural-frequency-hz", "50"], "--loose-fraction"),
+        (vec!["hill", "studies/cases/ring-fixed-mu035.toml", "--natural-frequency-hz=-3"], "--natural-frequency-hz"),
+    ] {
+        let out = catcher(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains(field), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+}
