@@ -55,7 +55,7 @@ fn jeffcott(spin: f64) -> DropModel {
         mass: 5.0,
         spin_inertia: 1e6, // a ring that does not turn: a stator
         drag: DragTorque::none(),
-        support: Support::Fixed(LinearMount { stiffness: 1e10, damping: 1e4 }),
+        support: Support::Fixed(LinearMount::isotropic(1e10, 1e4)),
         gravity: 0.0,
     };
     let amb = |node| MagneticBearing { node, clearance: 1e-3, stiffness: K_EACH, damping: 0.0 };

@@ -96,3 +96,34 @@ fn the_full_spectrum_reads_the_backward_whirl_of_eq_113() {
         assert!(String::from_utf8_lossy(&out.stderr).contains(field), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
     }
 }
+
+/// Anisotropic supports (the rig's load cells, Table 17): the rotor bouncing
+/// at 0 rpm on soft supports rings at f ∝ √k_z. Four times the vertical
+/// stiffness doubles the vertical frequency, less a few per cent from the
+/// rotor's own bending compliance in series (its first bending mode lies
+/// near 85 Hz on these supports); four times the horizontal stiffness leaves
+/// it alone.
+#[test]
+fn vertical_and_horizontal_support_stiffness_act_on_their_own_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let bounce = |extra: &[&str]| -> f64 {
+        let run = dir.path().join(format!("run{}", extra.len() + extra.first().map_or(0, |e| e.len())));
+        let mut args = vec!["simulate", "studies/cases/ring-soft-mu035.toml", "--out", p(&run), "--quiet"];
+        for s in ["drop.speed_rpm=0", "drop.duration_s=1.2", "bearing.support.stiffness_n_per_m=5e5", "bearing.support.damping_ns_per_m=20"] {
+            args.extend(["--set", s]);
+        }
+        args.extend(extra);
+        let out = catcher(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        json(&["spectrum", p(&run), "--from-s", "0.4", "--json"])["dominant_frequency_hz"].as_f64().unwrap()
+    };
+    let base = bounce(&[]);
+    let stiff_vertical = bounce(&["--set", "bearing.support.vertical_stiffness_n_per_m=2e6"]);
+    let stiff_horizontal = bounce(&["--set", "bearing.support.horizontal_stiffness_n_per_m=2e6"]);
+    let ratio = stiff_vertical / base;
+    assert!((1.85..2.02).contains(&ratio), "√4 = 2 less the shaft's compliance: {base} → {stiff_vertical} Hz ({ratio})");
+    assert!((stiff_horizontal - base).abs() < 0.005 * base, "horizontal stiffness moved the vertical bounce: {base} → {stiff_horizontal}");
+    let out = catcher(&["simulate", "studies/cases/ring-soft-mu035.toml", "--out", p(&dir.path().join("bad")), "--set", "bearing.support.vertical_stiffness_n_per_m=-1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("vertical_stiffness_n_per_m"), "{}", String::from_utf8_lossy(&out.stderr));
+}

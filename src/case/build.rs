@@ -250,15 +250,22 @@ fn build_support(
         }
         SupportSpec::Sfd(sfd) => Support::Sfd(super::damper::squeeze_film_damper(sfd, f)?),
         SupportSpec::WavySpring(w) => Support::WavySpring(super::wavy_spring::wavy_spring(w, f, race_diameter)?),
-        SupportSpec::Fixed(FixedSpec { stiffness_n_per_m, damping_ns_per_m }) => Support::Fixed(LinearMount {
-            stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
-            damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
-        }),
-        SupportSpec::Spring(SpringSpec { stiffness_n_per_m, damping_ns_per_m }) => Support::Spring(LinearMount {
-            stiffness: positive(&f("support.stiffness_n_per_m"), *stiffness_n_per_m)?,
-            damping: non_negative(&f("support.damping_ns_per_m"), *damping_ns_per_m)?,
-        }),
+        SupportSpec::Fixed(FixedSpec { stiffness_n_per_m, damping_ns_per_m, horizontal_stiffness_n_per_m, vertical_stiffness_n_per_m }) => {
+            Support::Fixed(linear_mount(f, *stiffness_n_per_m, *horizontal_stiffness_n_per_m, *vertical_stiffness_n_per_m, *damping_ns_per_m)?)
+        }
+        SupportSpec::Spring(SpringSpec { stiffness_n_per_m, damping_ns_per_m, horizontal_stiffness_n_per_m, vertical_stiffness_n_per_m }) => {
+            Support::Spring(linear_mount(f, *stiffness_n_per_m, *horizontal_stiffness_n_per_m, *vertical_stiffness_n_per_m, *damping_ns_per_m)?)
+        }
     })
+}
+
+/// A linear mount: `stiffness_n_per_m` in both directions unless
+/// `horizontal_`/`vertical_stiffness_n_per_m` (y / z, gravity along −z) set one.
+fn linear_mount(f: &dyn Fn(&str) -> String, k: f64, horizontal: Option<f64>, vertical: Option<f64>, c: f64) -> Result<LinearMount, CaseError> {
+    let k = positive(&f("support.stiffness_n_per_m"), k)?;
+    let ky = horizontal.map(|h| positive(&f("support.horizontal_stiffness_n_per_m"), h)).transpose()?.unwrap_or(k);
+    let kz = vertical.map(|v| positive(&f("support.vertical_stiffness_n_per_m"), v)).transpose()?.unwrap_or(k);
+    Ok(LinearMount { stiffness: [ky, kz], damping: non_negative(&f("support.damping_ns_per_m"), c)? })
 }
 
 /// A fitted O-ring model from its `model.json`; a squeeze ratio the case

@@ -90,7 +90,7 @@ pub fn squeeze_film_damper(s: &SfdSpec, f: &dyn Fn(&str) -> String) -> Result<Sq
     if !(s.damping_ns_per_m.is_finite() && s.damping_ns_per_m >= 0.0) {
         return Err(CaseError::invalid(f("support.damping_ns_per_m"), format!("must be ≥ 0, got {}", s.damping_ns_per_m)));
     }
-    let cage = LinearMount { stiffness: positive(&f("support.k_n_per_m"), s.k_n_per_m)?, damping: s.damping_ns_per_m };
+    let cage = LinearMount::isotropic(positive(&f("support.k_n_per_m"), s.k_n_per_m)?, s.damping_ns_per_m);
     let bore_contact_stiffness = positive(&f("support.bore_contact_n_per_m"), s.bore_contact_n_per_m)?;
     let clearance = film.clearance;
     let film = match s.film_solver {

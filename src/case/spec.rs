@@ -458,6 +458,12 @@ pub struct FixedSpec {
     pub stiffness_n_per_m: f64,
     #[serde(default = "default_housing_c")]
     pub damping_ns_per_m: f64,
+    /// Horizontal (y) stiffness where it differs, N/m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub horizontal_stiffness_n_per_m: Option<f64>,
+    /// Vertical (z, along gravity) stiffness where it differs, N/m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_stiffness_n_per_m: Option<f64>,
 }
 
 /// Race on a spring–damper (e.g. a squirrel cage, 5e8 N/m).
@@ -467,6 +473,12 @@ pub struct SpringSpec {
     pub stiffness_n_per_m: f64,
     #[serde(default)]
     pub damping_ns_per_m: f64,
+    /// Horizontal (y) stiffness where it differs, N/m (e.g. the rig's load cells, Table 17).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub horizontal_stiffness_n_per_m: Option<f64>,
+    /// Vertical (z, along gravity) stiffness where it differs, N/m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_stiffness_n_per_m: Option<f64>,
 }
 
 /// Race in elastomer O-rings (chapter V): one ring's frequency-dependent

@@ -103,7 +103,7 @@ mod tests {
         let film = SqueezeFilm::centre_grooved(0.0635, 0.254e-3, 0.0635, 0.0127, 20.0, 3.15e-3, 785.0, (48, 6, 2));
         let solver = ReynoldsSolver::new(film);
         SqueezeFilmDamper {
-            cage: LinearMount { stiffness: 5e8, damping: 0.0 },
+            cage: LinearMount::isotropic(5e8, 0.0),
             film: FilmSolver::Table(Arc::new(FilmTable::new(&solver, 64))),
             clearance: 0.254e-3,
             bore_contact_stiffness: 1e10,
