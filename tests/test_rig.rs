@@ -88,6 +88,9 @@ fn the_full_spectrum_reads_the_backward_whirl_of_eq_113() {
         (vec!["spectrum", p(&run), "--window", "kaiser"], "--window"),
         (vec!["spectrum", p(&run), "--node", "5"], "--node"),
         (vec!["spectrum", p(&run), "--from-s", "9"], "--from-s"),
+        (vec!["spectrum", p(&run), "--waterfall", "--segment-s", "5"], "--segment-s"),
+        (vec!["spectrum", p(&run.join("nope"))], "RUN_DIR"),
+        (vec!["hill", "studies/cases/ring-fixed-mu035.toml", "--natural-frequency-hz", "50", "--speeds-rpm", "0"], "--speeds-rpm"),
         (vec!["hill", "studies/cases/ring-fixed-mu035.toml", "--loose-fraction", "1.5", "--natural-frequency-hz", "50"], "--loose-fraction"),
         (vec!["hill", "studies/cases/ring-fixed-mu035.toml", "--natural-frequency-hz=-3"], "--natural-frequency-hz"),
     ] {

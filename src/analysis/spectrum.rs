@@ -115,10 +115,14 @@ pub struct Spectrogram {
     pub amplitude: Vec<Vec<f64>>,
 }
 
+/// Empty when a segment would hold fewer than 8 samples or more than the signal.
 pub fn spectrogram(signal: &[f64], dt: f64, window_s: f64, step_s: f64, window: Window) -> Spectrogram {
-    let len = ((window_s / dt).round() as usize).clamp(8, signal.len().max(8));
+    let len = (window_s / dt).round() as usize;
     let step = ((step_s / dt).round() as usize).max(1);
     let mut out = Spectrogram { time_s: vec![], frequency_hz: vec![], amplitude: vec![] };
+    if len < 8 || len > signal.len() {
+        return out;
+    }
     let mut start = 0;
     while start + len <= signal.len() {
         let s = amplitude_spectrum(&signal[start..start + len], dt, window);

@@ -56,7 +56,13 @@ pub struct Signals {
 /// Reads the bearing's columns of RUN_DIR/history.csv between `from_s` and `to_s`.
 pub fn read_signals(dir: &std::path::Path, bearing: Option<&str>, node: Option<usize>, from_s: f64, to_s: Option<f64>) -> anyhow::Result<Signals> {
     let path = dir.join("history.csv");
-    let text = std::fs::read_to_string(&path).with_context(|| format!("cannot read {} (a `catcher simulate --out DIR` directory?)", path.display()))?;
+    if !dir.is_dir() {
+        return Err(UsageError(format!("RUN_DIR: {} is not a directory (give the --out directory of `catcher simulate`)", dir.display())).into());
+    }
+    if !path.is_file() {
+        return Err(UsageError(format!("RUN_DIR: {} has no history.csv (give the --out directory of `catcher simulate`)", dir.display())).into());
+    }
+    let text = std::fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
     let cols = parse_history_csv(&text).map_err(|e| UsageError(format!("{}: {e}", path.display())))?;
     let col = |name: &str| cols.iter().find(|(h, _)| h == name).map(|(_, v)| v.clone());
     let names: Vec<String> = cols.iter().filter_map(|(h, _)| h.strip_suffix("_shaft_y_m").map(String::from)).collect();
@@ -95,6 +101,9 @@ pub fn read_signals(dir: &std::path::Path, bearing: Option<&str>, node: Option<u
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let window = Window::parse(&a.window).ok_or_else(|| UsageError(format!("--window: '{}', expected hann or none", a.window)))?;
+    if !(a.segment_s.is_finite() && a.segment_s > 0.0) {
+        return Err(UsageError(format!("--segment-s: {} must be > 0", a.segment_s)).into());
+    }
     if !(a.from_s.is_finite() && a.from_s >= 0.0) || a.to_s.is_some_and(|t| !(t > a.from_s)) {
         return Err(UsageError(format!("--from-s {} --to-s {:?}: need 0 ≤ from < to", a.from_s, a.to_s)).into());
     }
@@ -134,7 +143,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.waterfall {
         let sg = spectrogram(&s.vertical, s.dt, a.segment_s, a.segment_s / 2.0, window);
         if sg.time_s.is_empty() {
-            return Err(UsageError(format!("--segment-s {}: longer than the analysed span", a.segment_s)).into());
+            let span = s.time[s.time.len() - 1] - s.time[0];
+            return Err(UsageError(format!(
+                "--segment-s {}: a segment must hold at least 8 samples ({:.2e} s) and fit in the analysed span ({span:.3} s)",
+                a.segment_s,
+                8.0 * s.dt
+            ))
+            .into());
         }
         let speed: Vec<(f64, f64)> = s.time.iter().zip(&s.speed_hz).map(|(t, f)| (*t, *f)).collect();
         let mut wcsv = String::from("time_s");
