@@ -478,3 +478,24 @@ fn the_page_in_a_real_browser() {
     assert!(out_dir.join("page.png").exists());
     assert!(log.contains("clicked a Pareto point") && log.contains("contact-force plot with"));
 }
+
+/// A study the CLI ran into the store is listed and answered by the server
+/// as one of its own, and there is nothing of it for the server to cancel.
+#[test]
+fn a_study_run_by_the_cli_is_served_from_the_same_store() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("shared.db");
+    let study = dir.path().join("cli.toml");
+    std::fs::write(&study, short_support_friction("sf-cli").replace("cases/ring-soft-mu035.toml", &format!("{}/studies/cases/ring-soft-mu035.toml", env!("CARGO_MANIFEST_DIR")))).unwrap();
+    catcher(&["study", "run", study.to_str().unwrap(), "--db", db.to_str().unwrap(), "--quiet"]);
+    let s = Server::start(&db, &[]);
+    let listed = get_json(&s, "/studies");
+    let row = listed.as_array().unwrap().iter().find(|x| x["name"] == "sf-cli").unwrap().clone();
+    assert_eq!((row["status"].as_str(), row["kind"].is_null(), row["progress"]["done"].as_i64()), (Some("done"), true, Some(8)), "{row}");
+    let cli: Value = serde_json::from_str(&catcher(&["pareto", "sf-cli", "--db", db.to_str().unwrap(), "--json"])).unwrap();
+    assert_eq!(get_json(&s, "/studies/sf-cli/pareto"), cli);
+    let (code, body) = post(&s, "/studies/sf-cli/cancel", "");
+    assert_eq!(code, 409, "{body}");
+    assert!(body.contains("not run by this server"), "{body}");
+    assert_eq!(post(&s, "/studies/nobody/cancel", "").0, 404);
+}

@@ -124,7 +124,12 @@ async fn enqueue(state: &AppState, job: crate::study::jobs::NewJob) -> ApiResult
 #[utoipa::path(post, path = "/studies/{name}/cancel", tag = "studies", params(("name" = String, Path, description = "Study name")),
     responses((status = 202, description = "Cancelled, or cancelling after the runs in flight", body = StudySummary), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
 pub async fn cancel_study(State(state): AppStateRef, Path(name): Path<String>) -> ApiResult<Response> {
-    let job = state.store.latest_job(&name).await?.ok_or_else(|| unknown(&name))?;
+    let Some(job) = state.store.latest_job(&name).await? else {
+        if state.store.spec_hash(&name).await?.is_some() {
+            return Err(ApiError::conflict(format!("study '{name}' was not run by this server (it is in the store, from the CLI): nothing to cancel here")));
+        }
+        return Err(unknown(&name));
+    };
     if !job.status.is_active() {
         return Err(ApiError::conflict(format!("study '{name}' is {}: nothing to cancel", job.status.as_str())));
     }

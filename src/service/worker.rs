@@ -49,10 +49,13 @@ pub fn run_worker(state: Arc<AppState>, wake: std::sync::mpsc::Receiver<()>) {
             *c = Some(Current { job_id: job.id, cancel: cancel.clone() });
         }
         eprintln!("job {}: {} study {}", job.id, if job.kind == JobKind::Optimize { "optimising" } else { "running" }, job.study_name);
-        let (status, error) = match run_job(&state, &job, &cancel) {
-            Ok(()) => (JobStatus::Done, None),
-            Err(StudyError::Cancelled(_)) => (JobStatus::Cancelled, None),
-            Err(e) => (JobStatus::Failed, Some(e.to_string())),
+        // A panic (a bug) fails the job, not the worker: the queue goes on.
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_job(&state, &job, &cancel)));
+        let (status, error) = match outcome {
+            Ok(Ok(())) => (JobStatus::Done, None),
+            Ok(Err(StudyError::Cancelled(_))) => (JobStatus::Cancelled, None),
+            Ok(Err(e)) => (JobStatus::Failed, Some(e.to_string())),
+            Err(_) => (JobStatus::Failed, Some("the job panicked (a bug: please report it); its finished runs are kept".into())),
         };
         if let Ok(mut c) = state.current.lock() {
             *c = None;
