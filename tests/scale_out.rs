@@ -28,18 +28,7 @@ fn p(path: &Path) -> &str {
 /// `studies/support-friction.toml` shortened to 2 × 2 designs × 2 frictions of `duration` s,
 /// written into `dir` beside a copy of its case.
 fn short_study(dir: &Path, name: &str, duration: &str) -> PathBuf {
-    let text = std::fs::read_to_string("studies/support-friction.toml").unwrap();
-    let mut out = text.clone();
-    for (from, to) in [
-        ("name = \"support-friction\"", format!("name = \"{name}\"")),
-        ("duration_s = 0.4", format!("duration_s = {duration}")),
-        ("levels = 4", "levels = 2".to_string()),
-        ("values = [2e3, 2e4, 1e5]", "values = [2e3, 1e5]".to_string()),
-        ("values = [0.1, 0.2, 0.3, 0.35]", "values = [0.1, 0.35]".to_string()),
-    ] {
-        assert!(out.contains(from), "studies/support-friction.toml no longer has `{from}`");
-        out = out.replace(from, &to);
-    }
+    let out = common::short_support_friction(name, duration);
     std::fs::create_dir_all(dir.join("cases")).unwrap();
     std::fs::copy("studies/cases/ring-soft-mu035.toml", dir.join("cases/ring-soft-mu035.toml")).unwrap();
     let path = dir.join(format!("{name}.toml"));

@@ -1,6 +1,8 @@
 //! `catcher serve` end to end: the real binary on an ephemeral localhost port,
 //! driven over HTTP as a script or the page would drive it.
 
+mod common;
+
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -109,19 +111,7 @@ fn wait_finished(s: &Server, name: &str) -> Value {
 
 /// `studies/support-friction.toml`, shortened: 2 × 2 designs × 2 frictions, 0.05 s drops.
 fn short_support_friction(name: &str) -> String {
-    let text = std::fs::read_to_string("studies/support-friction.toml").unwrap();
-    let mut out = text.clone();
-    for (from, to) in [
-        ("name = \"support-friction\"", format!("name = \"{name}\"")),
-        ("duration_s = 0.4", "duration_s = 0.05".to_string()),
-        ("levels = 4", "levels = 2".to_string()),
-        ("values = [2e3, 2e4, 1e5]", "values = [2e3, 1e5]".to_string()),
-        ("values = [0.1, 0.2, 0.3, 0.35]", "values = [0.1, 0.35]".to_string()),
-    ] {
-        assert!(out.contains(from), "studies/support-friction.toml no longer has `{from}`");
-        out = out.replace(from, &to);
-    }
-    out
+    common::short_support_friction(name, "0.05")
 }
 
 fn catcher(args: &[&str]) -> String {

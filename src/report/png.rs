@@ -1,6 +1,16 @@
 //! PNG copies of SVG plots, rasterised with resvg (text with the system's fonts).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// What the plot writers return: the files written.
+pub(super) type PlotResult = Result<Vec<PathBuf>, Box<dyn std::error::Error>>;
+
+/// Writes the PNG beside an SVG plot (same name, 1.5× scale) and returns both paths.
+pub(super) fn save_both(svg: &Path) -> PlotResult {
+    let png = svg.with_extension("png");
+    svg_to_png(svg, &png, 1.5)?;
+    Ok(vec![svg.to_path_buf(), png])
+}
 
 /// Writes `png` from the SVG file `svg` at the given scale.
 pub fn svg_to_png(svg: &Path, png: &Path, scale: f32) -> Result<(), Box<dyn std::error::Error>> {

@@ -1,21 +1,13 @@
 //! Plots of spectra (Figs. 106, 113), the coast-down waterfall with its 1X
 //! and ½X lines, and the Mathieu–Hill stability chart (Fig. 111). SVG and PNG.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::png::svg_to_png;
+use super::png::{PlotResult, save_both};
 use crate::analysis::hill::HillChart;
 use crate::analysis::spectrum::{Spectrogram, Spectrum};
-
-type PlotResult = Result<Vec<PathBuf>, Box<dyn std::error::Error>>;
-
-fn save_both(svg: &Path) -> PlotResult {
-    let png = svg.with_extension("png");
-    svg_to_png(svg, &png, 1.5)?;
-    Ok(vec![svg.to_path_buf(), png])
-}
 
 fn band(s: &Spectrum, lo: f64, hi: f64) -> Vec<(f64, f64)> {
     s.frequency_hz.iter().zip(&s.amplitude).filter(|(f, _)| **f >= lo && **f <= hi).map(|(f, a)| (*f, *a)).collect()

@@ -1,7 +1,7 @@
 //! Plots of a study: the green-region map (Fig. 62), field maps of single
 //! metrics, and the Pareto plot. Each as SVG and PNG.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use plotters::prelude::*;
 
@@ -9,9 +9,8 @@ use crate::study::map::MapGrid;
 use crate::study::metrics::Metric;
 use crate::study::pareto::ParetoEntry;
 
-use super::png::svg_to_png;
+use super::png::{PlotResult, save_both};
 
-type PlotResult = Result<Vec<PathBuf>, Box<dyn std::error::Error>>;
 
 const GREEN: RGBColor = RGBColor(120, 200, 120);
 const RED: RGBColor = RGBColor(240, 170, 160);
@@ -49,12 +48,6 @@ fn scale_color(t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);
     let lerp = |a: f64, b: f64| (a + (b - a) * t) as u8;
     RGBColor(lerp(40.0, 250.0), lerp(60.0, 220.0), lerp(150.0, 60.0))
-}
-
-fn save_both(svg: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
-    let png = svg.with_extension("png");
-    svg_to_png(svg, &png, 1.5)?;
-    Ok(vec![svg.to_path_buf(), png])
 }
 
 /// Draws a cell grid; `fill` gives each cell's colour and text lines.

@@ -62,3 +62,22 @@ pub fn grid_then_optimizer(dir: &Path, grid: &str, optimize: &str, names: [&str;
         (runs.len(), parameters, best)
     })
 }
+
+/// `studies/support-friction.toml` shortened to 2 × 2 designs × 2
+/// frictions of `duration` s and named `name` (its case path unchanged).
+#[allow(dead_code)]
+pub fn short_support_friction(name: &str, duration: &str) -> String {
+    let text = std::fs::read_to_string("studies/support-friction.toml").unwrap();
+    let mut out = text.clone();
+    for (from, to) in [
+        ("name = \"support-friction\"", format!("name = \"{name}\"")),
+        ("duration_s = 0.4", format!("duration_s = {duration}")),
+        ("levels = 4", "levels = 2".to_string()),
+        ("values = [2e3, 2e4, 1e5]", "values = [2e3, 1e5]".to_string()),
+        ("values = [0.1, 0.2, 0.3, 0.35]", "values = [0.1, 0.35]".to_string()),
+    ] {
+        assert!(out.contains(from), "studies/support-friction.toml no longer has `{from}`");
+        out = out.replace(from, &to);
+    }
+    out
+}
