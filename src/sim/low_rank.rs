@@ -10,7 +10,7 @@
 //! `W⁻¹ = I + hγ U (I_r − hγ VᵀU)⁻¹ Vᵀ` costs an r×r factorisation per step and
 //! O(n r) per stage, instead of an n×n factorisation.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 /// Rank-one terms `u_k v_kᵀ`. Each column is a sparse part (state index,
 /// value) plus a combination of *shared* dense columns: a ball contact touches
@@ -274,38 +274,89 @@ impl LowRankJacobian {
 }
 
 /// The r×r matrix `S = I_r − hγ VᵀU` of the Woodbury identity, factorised.
-#[derive(Debug, Clone)]
+///
+/// r is a handful (two to four terms per contact) and S is factorised once per
+/// step, so the LU with partial pivoting is done in place in flat buffers that
+/// live as long as the integration: nalgebra's dynamic LU spent more on
+/// allocation and bookkeeping than on arithmetic at this size (callgrind:
+/// ~6k instructions per step for r = 8).
+#[derive(Debug, Clone, Default)]
 pub struct SmallShift {
-    lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
-    rhs: DVector<f64>,
+    r: usize,
+    /// L (unit, below the diagonal) and U, row-major.
+    lu: Vec<f64>,
+    /// Row exchanges: row i was swapped with `pivots[i]`.
+    pivots: Vec<usize>,
+    singular: bool,
 }
 
 impl SmallShift {
     /// Factorises `I − hγ C` for the coupling `C = VᵀU`.
     pub fn new(coupling: &DMatrix<f64>, h_gamma: f64) -> Self {
+        let mut s = Self::default();
+        s.refactor(coupling, h_gamma);
+        s
+    }
+
+    /// Factorises `I − hγ C` again, reusing the buffers.
+    pub fn refactor(&mut self, coupling: &DMatrix<f64>, h_gamma: f64) {
         let r = coupling.nrows();
-        if r == 0 {
-            return Self { lu: None, rhs: DVector::zeros(0) };
+        self.r = r;
+        self.singular = false;
+        self.lu.clear();
+        for i in 0..r {
+            self.lu.extend((0..r).map(|j| f64::from(u8::from(i == j)) - h_gamma * coupling[(i, j)]));
         }
-        let s = DMatrix::identity(r, r) - coupling * h_gamma;
-        Self { lu: Some(s.lu()), rhs: DVector::zeros(r) }
+        self.pivots.clear();
+        let a = &mut self.lu;
+        for k in 0..r {
+            let p = (k..r).max_by(|&x, &y| a[x * r + k].abs().total_cmp(&a[y * r + k].abs())).unwrap_or(k);
+            self.pivots.push(p);
+            if p != k {
+                for j in 0..r {
+                    a.swap(k * r + j, p * r + j);
+                }
+            }
+            let pivot = a[k * r + k];
+            if pivot == 0.0 || !pivot.is_finite() {
+                self.singular = true;
+                return;
+            }
+            for i in k + 1..r {
+                let l = a[i * r + k] / pivot;
+                a[i * r + k] = l;
+                if l != 0.0 {
+                    for j in k + 1..r {
+                        a[i * r + j] -= l * a[k * r + j];
+                    }
+                }
+            }
+        }
     }
 
     /// Whether S is singular (hγ hit the inverse of an eigenvalue of T): shorten the step.
     pub fn is_singular(&self) -> bool {
-        self.lu.as_ref().is_some_and(|lu| !lu.is_invertible())
+        self.singular
     }
 
     /// Overwrites `z` with `S⁻¹ z`. Returns false if S is singular.
     pub fn solve_in_place(&mut self, z: &mut [f64]) -> bool {
-        let Some(lu) = &self.lu else {
-            return true;
-        };
-        self.rhs.as_mut_slice().copy_from_slice(z);
-        if !lu.solve_mut(&mut self.rhs) {
+        let r = self.r;
+        if self.singular {
             return false;
         }
-        z.copy_from_slice(self.rhs.as_slice());
+        let a = &self.lu;
+        for (k, &p) in self.pivots.iter().enumerate() {
+            z.swap(k, p);
+        }
+        for i in 1..r {
+            let s: f64 = (0..i).map(|j| a[i * r + j] * z[j]).sum();
+            z[i] -= s;
+        }
+        for i in (0..r).rev() {
+            let s: f64 = (i + 1..r).map(|j| a[i * r + j] * z[j]).sum();
+            z[i] = (z[i] - s) / a[i * r + i];
+        }
         true
     }
 }
@@ -339,6 +390,29 @@ impl ShiftedSolve<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DVector;
+
+    /// The in-place LU against nalgebra's, on a shift whose first pivot is zero
+    /// (row exchanges needed) and on a singular one.
+    #[test]
+    fn small_shift_solves_with_row_exchanges_and_flags_a_singular_shift() {
+        // I − 1·C with C chosen so that S = [[0, 2, 1], [1, 1, 0], [3, 0, 5]].
+        let s = DMatrix::from_row_slice(3, 3, &[0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 5.0]);
+        let c = DMatrix::<f64>::identity(3, 3) - &s;
+        let mut small = SmallShift::new(&c, 1.0);
+        assert!(!small.is_singular());
+        let b = [1.0, -2.0, 0.5];
+        let mut z = b;
+        assert!(small.solve_in_place(&mut z));
+        let expect = s.lu().solve(&DVector::from_column_slice(&b)).unwrap();
+        for i in 0..3 {
+            assert!((z[i] - expect[i]).abs() < 1e-12, "{i}: {} vs {}", z[i], expect[i]);
+        }
+        // S = I − C with C = I: singular.
+        let mut singular = SmallShift::new(&DMatrix::identity(2, 2), 1.0);
+        assert!(singular.is_singular());
+        assert!(!singular.solve_in_place(&mut [1.0, 1.0]));
+    }
 
     #[test]
     fn woodbury_solve_matches_the_dense_inverse() {

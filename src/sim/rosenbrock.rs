@@ -87,6 +87,10 @@ pub struct RosenbrockW {
     pub min_step: f64,
     /// Largest normalised event overshoot accepted at an onset (event units).
     pub onset_tolerance: f64,
+    /// Accepted steps one T serves (1: a fresh T every step). A W-method keeps
+    /// its order for any T, so T is re-evaluated only this often, and at once
+    /// when a contact opens or closes (the set of stiff terms changes).
+    pub jacobian_reuse_steps: usize,
 }
 
 impl Default for RosenbrockW {
@@ -98,6 +102,7 @@ impl Default for RosenbrockW {
             initial_step: 1e-7,
             min_step: 1e-14,
             onset_tolerance: 1e-3,
+            jacobian_reuse_steps: 3,
         }
     }
 }
@@ -134,12 +139,16 @@ impl RosenbrockW {
         stats.rhs_evaluations += 1;
         let mut h = self.initial_step.min(self.max_step);
         let mut jacobian_fresh = false;
+        let mut jacobian_age = 0usize;
         // The Woodbury algebra is done in the r-dimensional space of the stiff
         // terms: C = VᵀU, q_j = Vᵀk_j, so a stage costs r dot products and r axpys.
         let mut coupling = nalgebra::DMatrix::<f64>::zeros(0, 0);
         let mut q: Vec<Vec<f64>> = vec![Vec::new(); ns];
         let (mut c, mut p, mut z, mut w) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut err_vec = vec![0.0; n];
+        let mut small = SmallShift::default();
+        // VᵀU row-major, for the stages' r×r products.
+        let mut coupling_rows: Vec<f64> = Vec::new();
 
         while t < t_end {
             let h_try = h.min(self.max_step).min(t_end - t);
@@ -147,8 +156,13 @@ impl RosenbrockW {
                 jac.clear();
                 sys.stiff_jacobian(t, &y, &mut jac);
                 jacobian_fresh = true;
+                jacobian_age = 0;
                 coupling = jac.coupling();
                 let r = jac.rank();
+                coupling_rows.clear();
+                for a in 0..r {
+                    coupling_rows.extend((0..r).map(|b| coupling[(a, b)]));
+                }
                 for qj in q.iter_mut() {
                     qj.resize(r, 0.0);
                 }
@@ -157,7 +171,7 @@ impl RosenbrockW {
                 }
             }
             let r = jac.rank();
-            let mut small = SmallShift::new(&coupling, h_try * tab.gamma);
+            small.refactor(&coupling, h_try * tab.gamma);
             let mut singular = small.is_singular();
             for i in 0..ns {
                 y_stage.copy_from_slice(&y);
@@ -190,18 +204,18 @@ impl RosenbrockW {
                         }
                     }
                     jac.project(f, &mut p);
-                    for a in 0..r {
-                        let cc: f64 = (0..r).map(|b| coupling[(a, b)] * c[b]).sum();
-                        z[a] = h_try * (p[a] + cc);
+                    for ((za, pa), row) in z.iter_mut().zip(&p).zip(coupling_rows.chunks_exact(r)) {
+                        let cc: f64 = row.iter().zip(&c).map(|(x, y)| x * y).sum();
+                        *za = h_try * (pa + cc);
                     }
                     singular |= !small.solve_in_place(&mut z);
                     for a in 0..r {
                         w[a] = h_try * c[a] + h_try * tab.gamma * z[a];
                     }
                     jac.expand_add(&w, ki);
-                    for a in 0..r {
-                        let cw: f64 = (0..r).map(|b| coupling[(a, b)] * w[b]).sum();
-                        q[i][a] = h_try * p[a] + cw;
+                    for ((qa, pa), row) in q[i].iter_mut().zip(&p).zip(coupling_rows.chunks_exact(r)) {
+                        let cw: f64 = row.iter().zip(&w).map(|(x, y)| x * y).sum();
+                        *qa = h_try * pa + cw;
                     }
                 }
             }
@@ -236,6 +250,9 @@ impl RosenbrockW {
                     h = h_retry;
                     continue;
                 }
+                if ev_old.iter().zip(&ev_new).any(|(a, b)| (*a > 0.0) != (*b > 0.0)) {
+                    jacobian_fresh = false;
+                }
                 std::mem::swap(&mut ev_old, &mut ev_new);
             }
 
@@ -250,7 +267,10 @@ impl RosenbrockW {
                 break;
             }
             h = control.accepted(h_try, err);
-            jacobian_fresh = false;
+            jacobian_age += 1;
+            if jacobian_age >= self.jacobian_reuse_steps.max(1) {
+                jacobian_fresh = false;
+            }
         }
         Ok(stats)
     }

@@ -333,7 +333,7 @@ impl Component for BallBearing {
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
         let n = self.thermal_offset() + self.n_thermal();
-        crate::model::support::damping_stiff_terms(&self.support, [x[6], x[7]], [x[8], x[9]], &x[n..], self.outer_race_mass, [8, 9], out);
+        crate::model::support::damping_stiff_terms(&self.support, [x[6], x[7]], [x[8], x[9]], &x[n..], self.outer_race_mass, [6, 7], [8, 9], out);
         let beta = self.ball_contact_damping;
         let (m_i, m_o, m_b) = (self.inner_race_mass, self.outer_race_mass, self.ball_mass);
         self.balls(x, |j, b| {

@@ -27,6 +27,12 @@ impl SupportLaw for LinearMount {
             -self.stiffness[1] * u[1] - self.damping * v[1],
         ])
     }
+    fn stiffness_jacobian(&self, _u: [f64; 2], _v: [f64; 2], _x: &[f64]) -> Option<[[f64; 2]; 2]> {
+        Some([[-self.stiffness[0], 0.0], [0.0, -self.stiffness[1]]])
+    }
+    fn damping_jacobian(&self, _u: [f64; 2], _v: [f64; 2], _x: &[f64]) -> Option<[[f64; 2]; 2]> {
+        Some([[-self.damping, 0.0], [0.0, -self.damping]])
+    }
     fn potential_energy(&self, u: [f64; 2], _x: &[f64]) -> f64 {
         0.5 * (self.stiffness[0] * u[0] * u[0] + self.stiffness[1] * u[1] * u[1])
     }

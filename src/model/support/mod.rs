@@ -62,6 +62,13 @@ pub trait SupportLaw {
     fn damping_jacobian(&self, _u: [f64; 2], _v: [f64; 2], _x: &[f64]) -> Option<[[f64; 2]; 2]> {
         None
     }
+    /// `∂F/∂u` of the housing's force on the race, N/m, for supports stiff on
+    /// the race's small mass (a housing fit of 1e9 N/m on a 0.8 kg race rings
+    /// at ~6 kHz, which an explicit step would have to follow); `None` where
+    /// it is not.
+    fn stiffness_jacobian(&self, _u: [f64; 2], _v: [f64; 2], _x: &[f64]) -> Option<[[f64; 2]; 2]> {
+        None
+    }
 }
 
 /// The support's stiff damping as rank-one terms on the race's velocity
@@ -74,10 +81,17 @@ pub fn damping_stiff_terms(
     v: [f64; 2],
     x: &[f64],
     race_mass: f64,
+    position: [usize; 2],
     velocity: [usize; 2],
     out: &mut Vec<crate::model::component::StiffTerm>,
 ) {
-    let Some(d) = support.damping_jacobian(u, v, x) else { return };
+    let d = support.damping_jacobian(u, v, x);
+    let k = support.stiffness_jacobian(u, v, x);
+    if d.is_none() && k.is_none() {
+        return;
+    }
+    let d = d.unwrap_or([[0.0; 2]; 2]);
+    let kk = k.unwrap_or([[0.0; 2]; 2]);
     let mut scratch = vec![0.0; support.n_states()];
     let reaction = support.evaluate(u, v, x, &mut scratch);
     for k in 0..2 {
@@ -85,7 +99,7 @@ pub fn damping_stiff_terms(
         unit[k] = 1.0;
         let per_newton = reaction.acceleration(race_mass, unit);
         out.push(crate::model::component::StiffTerm {
-            d_states: [(velocity[0], d[k][0]), (velocity[1], d[k][1]), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
+            d_states: [(velocity[0], d[k][0]), (velocity[1], d[k][1]), (position[0], kk[k][0]), (position[1], kk[k][1]), (0, 0.0), (0, 0.0)],
             rates: [(velocity[0], per_newton[0]), (velocity[1], per_newton[1]), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
             ..Default::default()
         });
@@ -150,5 +164,8 @@ impl SupportLaw for Support {
     }
     fn damping_jacobian(&self, u: [f64; 2], v: [f64; 2], x: &[f64]) -> Option<[[f64; 2]; 2]> {
         self.law().damping_jacobian(u, v, x)
+    }
+    fn stiffness_jacobian(&self, u: [f64; 2], v: [f64; 2], x: &[f64]) -> Option<[[f64; 2]; 2]> {
+        self.law().stiffness_jacobian(u, v, x)
     }
 }
