@@ -75,6 +75,10 @@ fn bad_case_files_give_a_clear_error_and_status_2() {
     expect_bad_input(&reference().replacen("duration_s = 0.5", "", 1), "missing field `duration_s`");
     expect_bad_input(&reference().replacen("type = \"ring\"", "type = \"sleeve\"", 1), "unknown variant `sleeve`");
     expect_bad_input("this is not toml = = =", "bad.toml");
+    expect_bad_input(
+        &format!("{}\n[solver]\njacobian_reuse_steps = 0\n", reference()),
+        "solver.jacobian_reuse_steps: must be an integer in [1, 100], got 0",
+    );
 }
 
 #[test]

@@ -149,9 +149,11 @@ fn rk4_converges_in_its_step_and_agrees_with_dopri5() {
     let ros = summary(&case("ring-fixed-mu035", &[SPAN, "solver.method=\"ros34pw2\""]));
     assert_eq!(ros.integrator, "ros34pw2");
     assert_same_drop("ROS34PW2 vs RK4 1 µs", &ros, &h1, 0.01);
-    // Work, counted (not timed): the friction slope no longer holds the step.
+    // Work, counted (not timed): the friction slope no longer holds the step,
+    // nor the race ringing on the housing (1e9 N/m, in T since issue #13's
+    // second round: 58,766 RHS; 78,939 with the housing explicit).
     eprintln!("RHS evaluations: ROS34PW2 {}, DOPRI5 {}", ros.rhs_evaluations, d.rhs_evaluations);
-    assert!(ros.rhs_evaluations * 3 < d.rhs_evaluations, "ROS34PW2 {} RHS against DOPRI5 {}", ros.rhs_evaluations, d.rhs_evaluations);
+    assert!(ros.rhs_evaluations * 4 < d.rhs_evaluations, "ROS34PW2 {} RHS against DOPRI5 {}", ros.rhs_evaluations, d.rhs_evaluations);
 }
 
 #[test]

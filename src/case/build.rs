@@ -143,11 +143,16 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
     let duration = positive("drop.duration_s", spec.drop.duration_s)?;
     let s = &spec.solver;
     let tolerance = |default: f64| in_range("solver.tolerance", s.tolerance.unwrap_or(default), 1e-12, 1e-2);
+    if !(1..=100).contains(&s.jacobian_reuse_steps) {
+        let n = s.jacobian_reuse_steps;
+        return Err(CaseError::invalid("solver.jacobian_reuse_steps", format!("must be an integer in [1, 100], got {n}")));
+    }
     let rosenbrock = |tableau, default| -> Result<Integrator, CaseError> {
         Ok(Integrator::RosenbrockW(RosenbrockW {
             tableau,
             tolerance: tolerance(default)?,
             max_step: positive("solver.max_step_s", s.max_step_s)?,
+            jacobian_reuse_steps: s.jacobian_reuse_steps as usize,
             ..RosenbrockW::default()
         }))
     };

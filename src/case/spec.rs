@@ -744,9 +744,9 @@ pub enum Method {
     Dopri5,
     /// Fixed-step classical RK4 (reference runs).
     Rk4,
-    /// Linearly implicit Rosenbrock-W 3(2): contact stiffness and the friction
-    /// slope implicit. 2–4× faster on ring-AB whirl drops, 137× with the text's
-    /// ε_f = 1e4; slower on bouncing drops and ball ABs (README).
+    /// Linearly implicit Rosenbrock-W 3(2): contact stiffness, the friction
+    /// slope and the housing implicit. 2.6–4.9× faster on ring-AB whirl drops,
+    /// >100× with the text's ε_f = 1e4; slower on bouncing drops and ball ABs (README).
     Ros34pw2,
     /// Linearly implicit Rosenbrock-W 2(1), the same stiff terms implicit.
     Ros2,
@@ -775,6 +775,10 @@ pub struct SolverSpec {
     /// Integrate every rotor mode (no reduction).
     #[serde(default)]
     pub full_model: bool,
+    /// Rosenbrock-W methods: accepted steps one stiff Jacobian T serves
+    /// (1: fresh every step); refreshed at once when a contact opens or closes.
+    #[serde(default = "default_jacobian_reuse")]
+    pub jacobian_reuse_steps: u32,
 }
 
 impl Default for SolverSpec {
@@ -786,6 +790,7 @@ impl Default for SolverSpec {
             rk4_step_s: default_rk4_step(),
             modal_cutoff_hz: default_cutoff(),
             full_model: false,
+            jacobian_reuse_steps: default_jacobian_reuse(),
         }
     }
 }
@@ -843,6 +848,9 @@ fn default_max_step() -> f64 {
 }
 fn default_rk4_step() -> f64 {
     2e-6
+}
+fn default_jacobian_reuse() -> u32 {
+    3
 }
 fn default_cutoff() -> f64 {
     5000.0

@@ -58,4 +58,26 @@ mod tests {
         let d = m.evaluate([0.0, 0.0], [0.1, -0.2], &[], &mut []);
         assert_eq!(d.force, [-350.0, 700.0]);
     }
+
+    /// The Jacobians handed to a linearly implicit integrator are the force's
+    /// derivatives (finite differences of `evaluate`).
+    #[test]
+    fn the_stiff_jacobians_are_the_forces_derivatives() {
+        let m = LinearMount { stiffness: [5e8, 1.75e9], damping: 3500.0 };
+        let (u, v) = ([1e-6, -2e-6], [0.03, 0.01]);
+        let k = m.stiffness_jacobian(u, v, &[]).unwrap();
+        let c = m.damping_jacobian(u, v, &[]).unwrap();
+        let f = |u: [f64; 2], v: [f64; 2]| m.evaluate(u, v, &[], &mut []).force;
+        for j in 0..2 {
+            let (mut up, mut vp) = (u, v);
+            up[j] += 1e-9;
+            vp[j] += 1e-4;
+            for i in 0..2 {
+                let dk = (f(up, v)[i] - f(u, v)[i]) / 1e-9;
+                let dc = (f(u, vp)[i] - f(u, v)[i]) / 1e-4;
+                assert!((dk - k[i][j]).abs() <= 1e-6 * m.stiffness[1], "∂F{i}/∂u{j}: {dk} vs {}", k[i][j]);
+                assert!((dc - c[i][j]).abs() <= 1e-6 * m.damping, "∂F{i}/∂v{j}: {dc} vs {}", c[i][j]);
+            }
+        }
+    }
 }
