@@ -106,7 +106,7 @@ fn thick_simply_supported_beam_matches_the_timoshenko_closed_form_within_1_perce
     // Pinned ends: lateral springs far stiffer than the beam (k L³/EI ≈ 1e6).
     rotor.supports = [0, 40]
         .iter()
-        .map(|&node| catcher::model::rotor::LinearSupport { node, stiffness: 1e15, damping: 0.0 })
+        .map(|&node| catcher::model::rotor::LinearSupport { node, stiffness: 1e15, damping: 0.0, in_drop: false })
         .collect();
     let fe = bending_frequencies(&rotor);
     for n in 1..=3 {

@@ -130,3 +130,73 @@ fn vertical_and_horizontal_support_stiffness_act_on_their_own_axes() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("vertical_stiffness_n_per_m"), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// The weight the AB carries at rest, from statics: the self-aligning bearing
+/// (node 0) and the AB share the rotor's weight by moments about node 0.
+fn static_ab_load(case: &str, ab_node: usize) -> f64 {
+    let c: toml::Value = toml::from_str(&std::fs::read_to_string(case).unwrap()).unwrap();
+    let rho = c["rotor"]["density_kg_m3"].as_float().unwrap();
+    let (mut x, mut xs, mut moment) = (0.0, vec![0.0], 0.0);
+    for e in c["rotor"]["element"].as_array().unwrap() {
+        let (l, d) = (e["length_mm"].as_float().unwrap() / 1e3, e["od_mm"].as_float().unwrap() / 1e3);
+        let m = rho * std::f64::consts::PI * d * d / 4.0 * l;
+        moment += m * (x + l / 2.0);
+        x += l;
+        xs.push(x);
+    }
+    for d in c["rotor"]["disk"].as_array().unwrap() {
+        moment += d["mass_kg"].as_float().unwrap() * xs[d["node"].as_integer().unwrap() as usize];
+    }
+    9.81 * moment / xs[ab_node]
+}
+
+fn history_mean(run: &Path, column: &str, from_s: f64) -> f64 {
+    let text = std::fs::read_to_string(run.join("history.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (t, c) = (0, header.iter().position(|h| *h == column).unwrap());
+    let values: Vec<f64> = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect::<Vec<_>>())
+        .filter(|row| row[t] >= from_s)
+        .map(|row| row[c])
+        .collect();
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+/// The rig rotor (a declared reconstruction of Fig. 101, calibrated on its
+/// shaft diameter) bounces on the 7009 AB at the text's 55.94 Hz (Fig. 113),
+/// and, held at the drive end by the self-aligning bearing that stays engaged
+/// through the drop, rests on the AB with the share of its weight that
+/// statics gives (the text: "nearly 60 N", Fig. 99).
+#[test]
+fn the_rig_rotor_bounces_at_the_texts_frequency_and_rests_its_weight_share_on_the_ab() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("rig0");
+    let case = "studies/cases/rig-0rpm.toml";
+    let out = catcher(&["simulate", case, "--out", p(&run), "--quiet"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = json(&["spectrum", p(&run), "--from-s", "0.2", "--json"]);
+    let f = s["dominant_frequency_hz"].as_f64().unwrap();
+    assert!((f - 55.94).abs() < 0.015 * 55.94, "bounce {f} Hz against the text's 55.94 Hz");
+    let statics = static_ab_load(case, 14);
+    let mean = history_mean(&run, "ab_contact_force_n", 0.3);
+    assert!((mean - statics).abs() < 0.03 * statics, "mean AB force {mean} N against statics {statics} N");
+    assert!((50.0..75.0).contains(&statics), "the text's ~60 N: {statics} N");
+}
+
+/// Section 7.2: dropped at 5,800 rpm, the rig whirls forward at half its spin
+/// (the text: about 48 Hz while passing 5,700 rpm), driven by the cyclic loss
+/// of contact and the once-per-revolution imbalance.
+#[test]
+fn the_rig_dropped_at_5800_rpm_whirls_forward_at_half_its_spin() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("rig5800");
+    let out = catcher(&["simulate", "studies/cases/rig-5800rpm.toml", "--out", p(&run), "--quiet", "--set", "drop.duration_s=1.2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = json(&["spectrum", p(&run), "--from-s", "0.4", "--json"]);
+    let (whirl, spin) = (s["whirl_frequency_hz"].as_f64().unwrap(), s["mean_rotor_speed_hz"].as_f64().unwrap());
+    assert!(whirl > 0.0, "forward: {whirl} Hz");
+    assert!((whirl / spin - 0.5).abs() < 0.025, "whirl {whirl} Hz at spin {spin} Hz");
+    let force = s["contact_force_dominant_frequency_hz"].as_f64().unwrap();
+    assert!((force / spin - 0.5).abs() < 0.025, "contact force at {force} Hz");
+}

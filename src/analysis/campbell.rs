@@ -199,8 +199,8 @@ mod tests {
             disks: vec![Disk { node: 3, mass: 10.0, polar_inertia: 0.2, diametral_inertia: 0.1 }],
             damping: RayleighDamping::default(),
             supports: vec![
-                LinearSupport { node: 0, stiffness: 1e12, damping: 0.0 },
-                LinearSupport { node: 10, stiffness: 1e12, damping: 0.0 },
+                LinearSupport { node: 0, stiffness: 1e12, damping: 0.0, in_drop: false },
+                LinearSupport { node: 10, stiffness: 1e12, damping: 0.0, in_drop: false },
             ],
         }
     }

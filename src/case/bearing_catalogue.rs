@@ -17,7 +17,7 @@ pub struct BallGeometry {
 }
 
 /// The presets by name.
-pub const NAMES: [&str; 2] = ["table2", "6016"];
+pub const NAMES: [&str; 3] = ["table2", "6016", "7009"];
 
 /// The geometry of preset `name`.
 pub fn ball_bearing(name: &str) -> Option<BallGeometry> {
@@ -47,6 +47,24 @@ pub fn ball_bearing(name: &str) -> Option<BallGeometry> {
             pitch_diameter_mm: 102.5,
             ball_diameter_mm: 15.875,
             n_balls: 12,
+            outer_ring_thickness_mm: None,
+        }),
+        // 7009 (the chapter VII test rig's AB, Table 15): ISO 15 boundary
+        // dimensions of the 70 series at d = 45 mm, 45 × 75 × 16 mm. An angular
+        // contact bearing; catcher's ball model has contact angle 0, which under
+        // a purely radial drop load changes the radial stiffness by cos^(3/2)α
+        // at most. The complement is an **estimate**, not catalogue data:
+        // pitch (d + D)/2 = 60 mm; ball diameter from the design proportion
+        // D_w ≈ (0.265–0.345)(D − d) = 8.0–10.4 mm, taken as the standard 3/8"
+        // ball (9.525 mm); ball count from the angular-contact filling
+        // z = ⌊π d_m / D_w⌋ − 1 = 18.
+        "7009" => Some(BallGeometry {
+            bore_mm: 45.0,
+            outer_diameter_mm: 75.0,
+            width_mm: 16.0,
+            pitch_diameter_mm: 60.0,
+            ball_diameter_mm: 9.525,
+            n_balls: 18,
             outer_ring_thickness_mm: None,
         }),
         _ => None,
@@ -83,5 +101,20 @@ mod tests {
             assert!(ball_bearing(name).is_some());
         }
         assert!(ball_bearing("6017").is_none());
+    }
+
+    #[test]
+    fn the_7009_estimate_fits_its_envelope_and_its_filling_rule() {
+        let g = ball_bearing("7009").unwrap();
+        assert_eq!((g.bore_mm, g.outer_diameter_mm, g.width_mm), (45.0, 75.0, 16.0));
+        assert_eq!(g.pitch_diameter_mm, (g.bore_mm + g.outer_diameter_mm) / 2.0);
+        let section = g.outer_diameter_mm - g.bore_mm;
+        assert!(g.ball_diameter_mm >= 0.265 * section && g.ball_diameter_mm <= 0.345 * section);
+        let z = (std::f64::consts::PI * g.pitch_diameter_mm / g.ball_diameter_mm).floor() as usize - 1;
+        assert_eq!(g.n_balls, z);
+        assert!(g.pitch_diameter_mm - g.ball_diameter_mm > g.bore_mm + 2.0);
+        assert!(g.pitch_diameter_mm + g.ball_diameter_mm < g.outer_diameter_mm - 2.0);
+        let gap = std::f64::consts::PI * g.pitch_diameter_mm / g.n_balls as f64 - g.ball_diameter_mm;
+        assert!(gap > 0.05 * g.ball_diameter_mm, "gap {gap} mm");
     }
 }

@@ -568,6 +568,7 @@ fn build_rotor(r: &RotorSpec) -> Result<Rotor, CaseError> {
             node: node(&f("node"), s.node, n_nodes)?,
             stiffness: non_negative(&f("k_n_per_m"), s.k_n_per_m)?,
             damping: non_negative(&f("c_ns_per_m"), s.c_ns_per_m)?,
+            in_drop: s.in_drop,
         });
     }
     let damping = match &r.damping {

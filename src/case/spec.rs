@@ -50,7 +50,7 @@ pub struct RotorSpec {
     pub element: Vec<ElementSpec>,
     #[serde(default)]
     pub disk: Vec<DiskSpec>,
-    /// Linear supports for `catcher modes`; they do not act in a drop.
+    /// Linear supports for `catcher modes`; in a drop only those with `in_drop = true`.
     #[serde(default)]
     pub support: Vec<LinearSupportSpec>,
     #[serde(default)]
@@ -95,6 +95,10 @@ pub struct LinearSupportSpec {
     pub k_n_per_m: f64,
     #[serde(default)]
     pub c_ns_per_m: f64,
+    /// Keep the support engaged through the drop (a bearing that does not
+    /// let go, e.g. the test rig's self-aligning bearing); default false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub in_drop: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -7,14 +7,15 @@
 //! 1. **ports** — read the rotor's motion at each component's node from η, η̇;
 //! 2. **components** — each writes its state rates and returns its load on the rotor;
 //! 3. **spin** — friction torques slow the rotor, `J_p Ω̇ = Σ T` (eq. 21);
-//! 4. **external loads** — AMB forces of a partial drop, imbalance, gravity;
+//! 4. **external loads** — AMB forces of a partial drop, imbalance, gravity,
+//!    rotor supports that stay engaged (`in_drop`, a rig's self-aligning bearing);
 //! 5. **rotor** — `η̈ = Φᵀ F − C_m η̇ − Ω Gₘ η̇ − Λ η` (eq. 28 in modal form), with
 //!    `C_m = diag(α_M + α_K ω_j²)` on the elastic modes and 0 on the rigid-body modes.
 
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::AuxBearing;
 use crate::model::component::{Component, ContactReport, RotorPort, StiffTerm};
-use crate::model::rotor::{Dof, Imbalance, RayleighDamping, Rotor, dof_index};
+use crate::model::rotor::{Dof, Imbalance, LinearSupport, RayleighDamping, Rotor, dof_index};
 
 use super::modal_basis::ModalBasis;
 use super::low_rank::LowRankJacobian;
@@ -72,6 +73,8 @@ pub struct DropSystem {
     bearing_offsets: Vec<usize>,
     amb_readers: Vec<NodeReader>,
     imbalance_readers: Vec<NodeReader>,
+    /// Rotor supports engaged through the drop, with their readers.
+    drop_supports: Vec<(LinearSupport, NodeReader)>,
     dim: usize,
 }
 
@@ -81,6 +84,7 @@ impl DropSystem {
         // Residual flexibility where forces act: the bearing nodes and active AMBs.
         let mut loaded: Vec<usize> = model.bearings.iter().map(|b| b.node()).collect();
         loaded.extend(model.ambs.iter().filter(|a| a.is_active()).map(|a| a.node));
+        loaded.extend(model.rotor.supports.iter().filter(|s| s.in_drop).map(|s| s.node));
         loaded.sort_unstable();
         loaded.dedup();
         let loaded_dofs: Vec<usize> =
@@ -105,6 +109,8 @@ impl DropSystem {
         }
         let amb_readers = model.ambs.iter().map(|a| NodeReader::new(&basis, a.node)).collect();
         let imbalance_readers = model.imbalances.iter().map(|u| NodeReader::new(&basis, u.node)).collect();
+        let drop_supports =
+            model.rotor.supports.iter().filter(|s| s.in_drop).map(|s| (s.clone(), NodeReader::new(&basis, s.node))).collect();
         Self {
             polar_inertia: model.rotor.polar_inertia(),
             model,
@@ -117,6 +123,7 @@ impl DropSystem {
             bearing_offsets,
             amb_readers,
             imbalance_readers,
+            drop_supports,
             dim: offset,
         }
     }
@@ -184,6 +191,10 @@ impl DropSystem {
         for (a, r) in self.model.ambs.iter().zip(&self.amb_readers) {
             let p = r.read(eta);
             e += 0.5 * a.stiffness * (p[0] * p[0] + p[1] * p[1]);
+        }
+        for (s, r) in &self.drop_supports {
+            let p = r.read(eta);
+            e += 0.5 * s.stiffness * (p[0] * p[0] + p[1] * p[1]);
         }
         for (i, b) in self.model.bearings.iter().enumerate() {
             e += b.energy(&self.bearing_port(y, i), self.bearing_states(y, i));
@@ -280,6 +291,10 @@ impl OdeSystem for DropSystem {
         }
         for (u, r) in self.model.imbalances.iter().zip(&self.imbalance_readers) {
             r.load(u.force(angle, omega, spin_acceleration), modal_force);
+        }
+        for (s, r) in &self.drop_supports {
+            let (p, v) = (r.read(eta), r.read(eta_dot));
+            r.load([-s.stiffness * p[0] - s.damping * v[0], -s.stiffness * p[1] - s.damping * v[1]], modal_force);
         }
 
         // Stage 5: rotor, eq. (28) in modal coordinates.

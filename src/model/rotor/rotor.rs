@@ -18,6 +18,10 @@ pub struct LinearSupport {
     pub stiffness: f64,
     /// Radial damping, N·s/m.
     pub damping: f64,
+    /// Whether the support stays engaged through a drop (a test rig's
+    /// self-aligning bearing, Fig. 116: a 1e8 N/m spring with no angular
+    /// constraint); otherwise it acts only in `catcher modes`.
+    pub in_drop: bool,
 }
 
 /// A flexible rotor: a chain of Timoshenko elements (element `e` joins nodes `e`
