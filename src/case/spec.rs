@@ -182,7 +182,8 @@ pub struct BallSpec {
     /// Radial clearance between shaft and inner-race bore, mm.
     pub clearance_mm: f64,
     /// A named bearing whose geometry fills the fields below that the case
-    /// leaves out: `"table2"` (Table 2) or `"6016"` (Tables 7, 9; a bare
+    /// leaves out: `"table2"` (Table 2), `"6016"` (Tables 7, 9) or `"7009"`
+    /// (the chapter VII rig; a bare
     /// `--set bearing.preset=6016` is read as the name too).
     #[serde(default, deserialize_with = "name_or_number")]
     pub preset: Option<String>,

@@ -78,6 +78,12 @@ impl RainflowCounter {
         &self.cycles
     }
 
+    /// Hands over the cycles counted since the last call, so that a long
+    /// history is summed as it goes and nothing but the open stack is kept.
+    pub fn drain_cycles(&mut self) -> std::vec::Drain<'_, Cycle> {
+        self.cycles.drain(..)
+    }
+
     /// Ends the history: the last value is a turning point, and every range
     /// left on the stack counts as half a cycle.
     pub fn finish(mut self) -> Vec<Cycle> {

@@ -1,8 +1,11 @@
 //! Inner-race segment damage during a drop (section 2.4): the race is cut
 //! into `n_segments`; a segment carries the orthogonal shear τ0 of the ball
-//! over it (eq. 41, eqs. 37–39), and its stress history is kept as turning
-//! points only. At the end each segment's history is rainflow-counted and
-//! summed by Miner's rule; the bearing's life is the weakest segment's.
+//! over it (eq. 41, eqs. 37–39). Each segment's history is rainflow-counted as
+//! it comes (ASTM E1049, only the open turning points kept) and summed by
+//! Miner's rule on the way, so memory does not grow with the drop's length (a
+//! 100 s coast-down passes a segment ~10⁵ times); the first
+//! [`KEPT_POINTS`] turning points and cycles of each segment are kept for the
+//! plots. The bearing's life is the weakest segment's.
 //!
 //! **Sign of the orthogonal shear.** τ_yz at the depth z0 is antisymmetric
 //! about the contact centre: +τ0 ahead of the ball, −τ0 behind it (Lundberg &
@@ -18,8 +21,11 @@ use serde::Serialize;
 
 use crate::model::bearing::{AuxBearing, BallBearing, BallLoad};
 
-use super::miner::miner_damage;
-use super::rainflow::{Cycle, rainflow};
+use super::rainflow::{Cycle, RainflowCounter};
+use super::sn_curve::ShearSnCurve;
+
+/// Turning points and cycles of each segment kept for the report and plots.
+pub const KEPT_POINTS: usize = 20_000;
 
 /// Life results of one bearing for one drop.
 ///
@@ -42,10 +48,14 @@ pub struct DamageReport {
     pub max_subsurface_shear_pa: f64,
     /// Largest surface shear μσ_max (eq. 40), Pa.
     pub max_surface_shear_pa: f64,
-    /// Rainflow cycles of the weakest segment.
+    /// Rainflow cycles of the weakest segment (the first [`KEPT_POINTS`]; the
+    /// damage counts them all).
     pub worst_segment_cycles: Vec<Cycle>,
-    /// Turning points (t, τ) of the weakest segment's signed stress history.
+    /// Turning points (t, τ) of the weakest segment's signed stress history
+    /// (the first [`KEPT_POINTS`]).
     pub worst_segment_history: Vec<(f64, f64)>,
+    /// Whether the drop was long enough that the two lists above stop early.
+    pub worst_segment_truncated: bool,
 }
 
 /// Sees every accepted step of a drop and accumulates a bearing's damage.
@@ -63,15 +73,41 @@ pub fn damage_tracker(bearing: &AuxBearing) -> Option<Box<dyn DamageTracker>> {
     }
 }
 
-/// Turning-point history of one segment.
-#[derive(Debug, Clone, Default)]
+/// One segment's stress history: counted as it comes, the start kept.
+#[derive(Debug, Clone)]
 struct SegmentHistory {
+    /// The first turning points (t, τ).
     points: Vec<(f64, f64)>,
     rising: bool,
+    truncated: bool,
+    counter: RainflowCounter,
+    /// The first cycles counted.
+    cycles: Vec<Cycle>,
+    /// Miner sums with the case's curve and with the calibrated one.
+    damage: f64,
+    damage_calibrated: f64,
 }
 
 impl SegmentHistory {
-    fn push(&mut self, t: f64, v: f64) {
+    fn new() -> Self {
+        // The race starts unloaded: the history begins at zero stress.
+        let mut counter = RainflowCounter::new();
+        counter.push(0.0);
+        Self {
+            points: Vec::new(),
+            rising: false,
+            truncated: false,
+            counter,
+            cycles: Vec::new(),
+            damage: 0.0,
+            damage_calibrated: 0.0,
+        }
+    }
+
+    fn push(&mut self, t: f64, v: f64, curves: (&ShearSnCurve, Option<&ShearSnCurve>)) {
+        self.counter.push(v);
+        let closed: Vec<Cycle> = self.counter.drain_cycles().collect();
+        self.count(closed, curves);
         let n = self.points.len();
         if n == 0 {
             self.points.push((t, v));
@@ -84,10 +120,37 @@ impl SegmentHistory {
         let rising = v > last;
         if n >= 2 && rising == self.rising {
             self.points[n - 1] = (t, v);
-        } else {
+        } else if n < KEPT_POINTS {
             self.points.push((t, v));
+        } else {
+            self.truncated = true;
         }
         self.rising = rising;
+    }
+
+    /// Eqs. (42)–(43) on cycles as they close: amplitude = range/2, mean stress
+    /// not corrected.
+    fn count(&mut self, cycles: Vec<Cycle>, (curve, calibrated): (&ShearSnCurve, Option<&ShearSnCurve>)) {
+        for c in cycles {
+            let amplitude = 0.5 * c.range;
+            self.damage += c.count / curve.cycles_to_failure(amplitude);
+            if let Some(k) = calibrated {
+                self.damage_calibrated += c.count / k.cycles_to_failure(amplitude);
+            }
+            if self.cycles.len() < KEPT_POINTS {
+                self.cycles.push(c);
+            } else {
+                self.truncated = true;
+            }
+        }
+    }
+
+    /// Ends the history at zero stress and counts the residue as half cycles.
+    fn finish(&mut self, curves: (&ShearSnCurve, Option<&ShearSnCurve>)) {
+        let mut counter = std::mem::take(&mut self.counter);
+        counter.push(0.0);
+        let closed = counter.finish();
+        self.count(closed, curves);
     }
 }
 
@@ -114,7 +177,7 @@ impl InnerRaceDamage {
             fatigue: bearing.fatigue,
             shear_per_cbrt_load: unit.orthogonal_shear,
             surface_per_cbrt_load: bearing.fatigue.surface_friction * unit.max_pressure,
-            segments: vec![SegmentHistory::default(); n],
+            segments: vec![SegmentHistory::new(); n],
             loaded: vec![false; n],
             now: vec![0.0; n],
             max_shear: 0.0,
@@ -145,42 +208,39 @@ impl InnerRaceDamage {
                 self.now[k] = signed;
             }
         }
+        let curve = self.fatigue.curve;
+        let calibrated = self.fatigue.calibrated_coefficient_pa.map(|c| curve.with_coefficient(c));
         for k in 0..n {
             if self.now[k] != 0.0 || self.loaded[k] {
-                self.segments[k].push(t, self.now[k]);
+                self.segments[k].push(t, self.now[k], (&curve, calibrated.as_ref()));
             }
             self.loaded[k] = self.now[k] != 0.0;
         }
         self.last_t = t;
     }
 
-    /// Rainflow and Miner per segment; the weakest segment's life.
-    pub fn report(&self) -> DamageReport {
+    /// Closes every segment's history; the weakest segment's life.
+    pub fn report(mut self) -> DamageReport {
         let curve = self.fatigue.curve;
         let calibrated = self.fatigue.calibrated_coefficient_pa.map(|c| curve.with_coefficient(c));
-        let mut worst = (0usize, 0.0f64, Vec::new(), 0.0f64);
-        for (k, s) in self.segments.iter().enumerate() {
-            let mut values: Vec<f64> = vec![0.0];
-            values.extend(s.points.iter().map(|p| p.1));
-            values.push(0.0);
-            let cycles = rainflow(&values);
-            let d = miner_damage(&cycles, &curve).damage;
-            if d > worst.1 || k == 0 {
-                let d_cal = calibrated.map_or(0.0, |c| miner_damage(&cycles, &c).damage);
-                worst = (k, d, cycles, d_cal);
-            }
+        for s in &mut self.segments {
+            s.finish((&curve, calibrated.as_ref()));
         }
+        let worst = (0..self.segments.len())
+            .fold(0, |w, k| if self.segments[k].damage > self.segments[w].damage { k } else { w });
         let life = |d: f64| if d > 0.0 { 1.0 / d } else { f64::INFINITY };
+        let s = std::mem::replace(&mut self.segments[worst], SegmentHistory::new());
         DamageReport {
-            fatigue_life_drops: life(worst.1),
-            fatigue_life_drops_calibrated: calibrated.map(|_| life(worst.3)),
+            fatigue_life_drops: life(s.damage),
+            fatigue_life_drops_calibrated: calibrated.map(|_| life(s.damage_calibrated)),
             drop_duration_s: self.last_t,
-            damage_per_drop: worst.1,
-            worst_segment: worst.0,
+            damage_per_drop: s.damage,
+            worst_segment: worst,
             max_subsurface_shear_pa: self.max_shear,
             max_surface_shear_pa: self.max_surface,
-            worst_segment_history: self.segments[worst.0].points.clone(),
-            worst_segment_cycles: worst.2,
+            worst_segment_history: s.points,
+            worst_segment_cycles: s.cycles,
+            worst_segment_truncated: s.truncated,
         }
     }
 }
@@ -192,7 +252,7 @@ impl DamageTracker for InnerRaceDamage {
     }
 
     fn finish(self: Box<Self>) -> DamageReport {
-        self.report()
+        (*self).report()
     }
 }
 
@@ -202,11 +262,45 @@ mod tests {
 
     #[test]
     fn turning_point_history_keeps_only_extremes() {
-        let mut h = SegmentHistory::default();
+        let curve = ShearSnCurve { coefficient_pa: 1e9, exponent: -0.1, endurance_limit_pa: 0.0 };
+        let mut h = SegmentHistory::new();
         for (i, v) in [0.0, 1.0, 2.0, 3.0, 2.0, 1.0, 0.0, 0.0, 1.0].iter().enumerate() {
-            h.push(i as f64, *v);
+            h.push(i as f64, *v, (&curve, None));
         }
         let vals: Vec<f64> = h.points.iter().map(|p| p.1).collect();
         assert_eq!(vals, vec![0.0, 3.0, 0.0, 1.0]);
+    }
+
+    /// Counting as the history comes gives the damage of counting the whole
+    /// stored history at the end (rainflow of [0, history…, 0], Miner), and a
+    /// history far longer than the kept part does not grow the memory.
+    #[test]
+    fn streaming_damage_equals_the_whole_history_count_with_bounded_memory() {
+        use crate::life::miner::miner_damage;
+        use crate::life::rainflow::rainflow;
+        let curve = ShearSnCurve { coefficient_pa: 1e9, exponent: -0.1, endurance_limit_pa: 0.0 };
+        let calibrated = curve.with_coefficient(1.3e9);
+        // A ball-pass-like signed history with a slow modulation and rests at zero.
+        let n = 10 * KEPT_POINTS;
+        let value = |i: usize| {
+            let x = i as f64;
+            let tau = 4e8 * (1.0 + 0.5 * (0.013 * x).sin()) * (0.7 * x).sin();
+            if i % 17 == 0 { 0.0 } else { tau }
+        };
+        let mut h = SegmentHistory::new();
+        let mut all = vec![0.0];
+        for i in 0..n {
+            h.push(i as f64, value(i), (&curve, Some(&calibrated)));
+            all.push(value(i));
+        }
+        all.push(0.0);
+        h.finish((&curve, Some(&calibrated)));
+        let cycles = rainflow(&all);
+        let batch = miner_damage(&cycles, &curve).damage;
+        let batch_cal = miner_damage(&cycles, &calibrated).damage;
+        assert!((h.damage / batch - 1.0).abs() < 1e-12, "{} vs {batch}", h.damage);
+        assert!((h.damage_calibrated / batch_cal - 1.0).abs() < 1e-12);
+        assert!(h.truncated && h.points.len() <= KEPT_POINTS && h.cycles.len() <= KEPT_POINTS);
+        assert!(cycles.len() > KEPT_POINTS, "the history is longer than what is kept: {}", cycles.len());
     }
 }
