@@ -4,6 +4,7 @@
 mod ball;
 mod drag_torque;
 mod ring;
+pub mod sleeve;
 
 pub use ball::{BallBearing, BallLoad, FatigueSettings};
 pub use drag_torque::DragTorque;

@@ -1,0 +1,232 @@
+//! Assembly of the sleeve's element matrices over its ring mesh: the
+//! mechanical stiffness and mass (dofs `[y₀, z₀, y₁, z₁, …]`, node by node),
+//! the thermal conductance and capacity, convection on the bore (eqs. 99–100)
+//! and the load of a thermal expansion (eq. 105).
+
+use nalgebra::{DMatrix, DVector};
+
+use super::conduction::Conduction;
+use super::mesh::RingMesh;
+use super::plane_strain::PlaneStrain;
+
+/// Mechanical matrices of the whole sleeve.
+#[derive(Debug, Clone)]
+pub struct SleeveMatrices {
+    pub stiffness: DMatrix<f64>,
+    pub mass: DMatrix<f64>,
+}
+
+impl SleeveMatrices {
+    pub fn assemble(mesh: &RingMesh, material: &PlaneStrain) -> Self {
+        let n = 2 * mesh.n_nodes();
+        let (mut stiffness, mut mass) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+        for e in &mesh.elements {
+            let x = e.map(|k| mesh.nodes[k]);
+            let (ke, me) = (material.element_stiffness(&x), material.element_mass(&x));
+            let dof = |l: usize| 2 * e[l / 2] + l % 2;
+            for r in 0..8 {
+                for c in 0..8 {
+                    stiffness[(dof(r), dof(c))] += ke[r][c];
+                    mass[(dof(r), dof(c))] += me[r][c];
+                }
+            }
+        }
+        Self { stiffness, mass }
+    }
+
+    /// Nodal forces of the thermal expansion α ΔT, ΔT per node (eq. 105).
+    pub fn thermal_load(mesh: &RingMesh, material: &PlaneStrain, alpha: f64, delta_t: &[f64]) -> DVector<f64> {
+        let mut f = DVector::zeros(2 * mesh.n_nodes());
+        for e in &mesh.elements {
+            let x = e.map(|k| mesh.nodes[k]);
+            let fe = material.element_thermal_load(&x, alpha, &e.map(|k| delta_t[k]));
+            for (l, v) in fe.iter().enumerate() {
+                f[2 * e[l / 2] + l % 2] += v;
+            }
+        }
+        f
+    }
+}
+
+/// Thermal matrices of the whole sleeve: `C Ṫ + (K + H) T = P + Q`.
+#[derive(Debug, Clone)]
+pub struct SleeveThermalMatrices {
+    /// Conduction plus bore convection, W/K.
+    pub conductance: DMatrix<f64>,
+    /// Heat capacity, J/K.
+    pub capacity: DMatrix<f64>,
+    /// Convection load β T∞ of the bore edges, W.
+    pub convection_load: DVector<f64>,
+}
+
+impl SleeveThermalMatrices {
+    /// With convection β (W/(m²·K)) to `ambient` (K or °C) on the bore (eq. 99: edge 4–1 of the first layer).
+    pub fn assemble(mesh: &RingMesh, material: &Conduction, bore_convection: f64, ambient: f64) -> Self {
+        let n = mesh.n_nodes();
+        let (mut conductance, mut capacity) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+        for e in &mesh.elements {
+            let x = e.map(|k| mesh.nodes[k]);
+            let (ke, me) = (material.element_conductance(&x), material.element_capacity(&x));
+            for a in 0..4 {
+                for b in 0..4 {
+                    conductance[(e[a], e[b])] += ke[a][b];
+                    capacity[(e[a], e[b])] += me[a][b];
+                }
+            }
+        }
+        let mut convection_load = DVector::zeros(n);
+        if bore_convection > 0.0 {
+            for [a, b] in mesh.bore_edges() {
+                let (h, p) = material.edge_convection(mesh.nodes[a], mesh.nodes[b], bore_convection, ambient);
+                let ids = [a, b];
+                for i in 0..2 {
+                    convection_load[ids[i]] += p[i];
+                    for j in 0..2 {
+                        conductance[(ids[i], ids[j])] += h[i][j];
+                    }
+                }
+            }
+        }
+        Self { conductance, capacity, convection_load }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BRONZE: PlaneStrain = PlaneStrain { e: 110e9, nu: 0.33, density: 8300.0, width: 0.05 };
+    const A: f64 = 0.04;
+    const B: f64 = 0.075;
+
+    /// Solves K u = f with the dofs in `fixed` held at zero.
+    fn solve_fixed(k: &DMatrix<f64>, f: &DVector<f64>, fixed: &[usize]) -> DVector<f64> {
+        let mut k = k.clone();
+        let mut f = f.clone();
+        for &d in fixed {
+            k.row_mut(d).fill(0.0);
+            k.column_mut(d).fill(0.0);
+            k[(d, d)] = 1.0;
+            f[d] = 0.0;
+        }
+        k.lu().solve(&f).expect("the constrained sleeve is not singular")
+    }
+
+    /// The three dofs that stop the rigid-body motions without loading an
+    /// axisymmetric deformation: tangential displacements at 0°, 90° and 180° outside.
+    fn rigid_body_stops(m: &RingMesh) -> Vec<usize> {
+        let q = m.n_circumferential / 4;
+        vec![2 * m.node(m.n_radial, 0) + 1, 2 * m.node(m.n_radial, q), 2 * m.node(m.n_radial, 2 * q) + 1]
+    }
+
+    fn mean_radial(m: &RingMesh, u: &DVector<f64>, ring: usize) -> f64 {
+        let nodes: Vec<usize> = (0..m.n_circumferential).map(|j| m.node(ring, j)).collect();
+        nodes
+            .iter()
+            .map(|&k| {
+                let p = m.nodes[k];
+                let r = p[0].hypot(p[1]);
+                (u[2 * k] * p[0] + u[2 * k + 1] * p[1]) / r
+            })
+            .sum::<f64>()
+            / nodes.len() as f64
+    }
+
+    /// Lamé's thick cylinder in plane strain under internal pressure p:
+    /// u(r) = (1+ν) p a² / (E (b² − a²)) ((1 − 2ν) r + b²/r), at the bore and outside,
+    /// within 1 % on a 10 × 96 mesh of the Table 11 sleeve, and the error falls
+    /// when the mesh is refined.
+    #[test]
+    fn a_thick_cylinder_under_internal_pressure_matches_lame() {
+        let p = 10e6;
+        let lame = |r: f64| (1.0 + BRONZE.nu) * p * A * A / (BRONZE.e * (B * B - A * A)) * ((1.0 - 2.0 * BRONZE.nu) * r + B * B / r);
+        let error = |nr: usize, nc: usize| {
+            let m = RingMesh::new(A, B, nr, nc).unwrap();
+            let k = SleeveMatrices::assemble(&m, &BRONZE).stiffness;
+            let mut f = DVector::zeros(2 * m.n_nodes());
+            // Consistent nodal forces of the pressure on each straight bore edge.
+            for [a, b] in m.bore_edges() {
+                let (pa, pb) = (m.nodes[a], m.nodes[b]);
+                let (dy, dz) = (pb[0] - pa[0], pb[1] - pa[1]);
+                // Outward normal of the material at the bore (away from the centre), times the edge length.
+                let (ny, nz) = (dz, -dy);
+                let s = if ny * (pa[0] + pb[0]) + nz * (pa[1] + pb[1]) > 0.0 { 1.0 } else { -1.0 };
+                for n in [a, b] {
+                    f[2 * n] += 0.5 * p * BRONZE.width * s * ny;
+                    f[2 * n + 1] += 0.5 * p * BRONZE.width * s * nz;
+                }
+            }
+            let u = solve_fixed(&k, &f, &rigid_body_stops(&m));
+            let inner = (mean_radial(&m, &u, 0) / lame(A) - 1.0).abs();
+            let outer = (mean_radial(&m, &u, m.n_radial) / lame(B) - 1.0).abs();
+            inner.max(outer)
+        };
+        let coarse = error(4, 32);
+        let fine = error(10, 96);
+        eprintln!("Lamé: max error of the mean radial displacement 4 × 32: {coarse:.3e}, 10 × 96: {fine:.3e}");
+        assert!(fine < 0.01, "Lamé error {fine} on 10 × 96");
+        assert!(fine < 0.5 * coarse, "refining the mesh must reduce the error: {coarse} → {fine}");
+    }
+
+    /// A free, uniform heating expands the plane-strain ring by (1+ν) α ΔT r (eqs. 101–105).
+    #[test]
+    fn a_uniformly_heated_ring_expands_freely() {
+        let m = RingMesh::new(A, B, 6, 64).unwrap();
+        let k = SleeveMatrices::assemble(&m, &BRONZE).stiffness;
+        let (alpha, dt) = (1.8e-5, 50.0);
+        let f = SleeveMatrices::thermal_load(&m, &BRONZE, alpha, &vec![dt; m.n_nodes()]);
+        let u = solve_fixed(&k, &f, &rigid_body_stops(&m));
+        for (ring, r) in [(0, A), (m.n_radial, B)] {
+            let expect = (1.0 + BRONZE.nu) * alpha * dt * r;
+            let got = mean_radial(&m, &u, ring);
+            assert!((got / expect - 1.0).abs() < 5e-3, "r = {r}: {got} vs {expect}");
+        }
+    }
+
+    /// Steady conduction through the thick cylinder, bore at T₁ and outside at
+    /// T₂: T(r) = T₁ + (T₂ − T₁) ln(r/a)/ln(b/a), and the heat flow
+    /// 2π k t (T₁ − T₂)/ln(b/a).
+    #[test]
+    fn steady_conduction_through_the_cylinder_matches_the_logarithmic_profile() {
+        let c = Conduction { conductivity: 47.0, density: 8300.0, specific_heat: 380.0, width: 0.05 };
+        let m = RingMesh::new(A, B, 12, 64).unwrap();
+        let th = SleeveThermalMatrices::assemble(&m, &c, 0.0, 25.0);
+        let (t1, t2) = (120.0, 25.0);
+        let n = m.n_nodes();
+        let mut k = th.conductance.clone();
+        let mut f = DVector::zeros(n);
+        let mut prescribed = vec![None; n];
+        for j in 0..m.n_circumferential {
+            prescribed[m.node(0, j)] = Some(t1);
+            prescribed[m.node(m.n_radial, j)] = Some(t2);
+        }
+        for (d, v) in prescribed.iter().enumerate() {
+            if let Some(v) = v {
+                for r in 0..n {
+                    f[r] -= th.conductance[(r, d)] * v;
+                }
+            }
+        }
+        for (d, v) in prescribed.iter().enumerate() {
+            if let Some(v) = v {
+                k.row_mut(d).fill(0.0);
+                k.column_mut(d).fill(0.0);
+                k[(d, d)] = 1.0;
+                f[d] = *v;
+            }
+        }
+        let t = k.lu().solve(&f).unwrap();
+        let log_profile = |r: f64| t1 + (t2 - t1) * (r / A).ln() / (B / A).ln();
+        for i in 1..m.n_radial {
+            let r = A + (B - A) * i as f64 / m.n_radial as f64;
+            let got = t[m.node(i, 3)];
+            assert!((got - log_profile(r)).abs() < 2e-3 * (t1 - t2), "r = {r}: {got} vs {}", log_profile(r));
+        }
+        // Heat flow into the bore nodes (the reaction of the prescribed temperatures).
+        let q = th.conductance * &t;
+        let into_bore: f64 = (0..m.n_circumferential).map(|j| q[m.node(0, j)]).sum();
+        let exact = 2.0 * std::f64::consts::PI * c.conductivity * c.width * (t1 - t2) / (B / A).ln();
+        eprintln!("heat flow {into_bore:.4} W against {exact:.4} W");
+        assert!((into_bore / exact - 1.0).abs() < 0.01, "{into_bore} W vs {exact} W");
+    }
+}
