@@ -229,4 +229,87 @@ mod tests {
         eprintln!("heat flow {into_bore:.4} W against {exact:.4} W");
         assert!((into_bore / exact - 1.0).abs() < 0.01, "{into_bore} W vs {exact} W");
     }
+
+    /// A transient: the bore heated by a uniform flux, the outside held at
+    /// ambient, from ambient. The bore temperature follows a 1-D radial
+    /// finite-volume reference (400 cells) within 1 % of its rise at 5, 20 and
+    /// 80 s (the diffusion time (b − a)²/α is 82 s for bronze); both march
+    /// with the same implicit Euler step.
+    #[test]
+    fn a_transient_heating_follows_the_radial_reference() {
+        let mat = super::super::SleeveMaterial::named("bronze").unwrap();
+        let c = mat.conduction(0.05);
+        let (flux, dt, ambient) = (2e5, 0.5, 25.0);
+        // The FE sleeve.
+        let m = RingMesh::new(A, B, 12, 64).unwrap();
+        let th = SleeveThermalMatrices::assemble(&m, &c, 0.0, ambient);
+        let n = m.n_nodes();
+        let mut q = DVector::zeros(n);
+        for [a, b] in m.bore_edges() {
+            let h = (m.nodes[b][0] - m.nodes[a][0]).hypot(m.nodes[b][1] - m.nodes[a][1]);
+            q[a] += 0.5 * flux * h * c.width;
+            q[b] += 0.5 * flux * h * c.width;
+        }
+        let outer: Vec<usize> = m.outer_nodes();
+        let mut lhs = &th.capacity / dt + &th.conductance;
+        for &d in &outer {
+            lhs.row_mut(d).fill(0.0);
+            lhs[(d, d)] = 1.0;
+        }
+        let lu = lhs.lu();
+        let mut t = DVector::from_element(n, ambient);
+        // The 1-D reference: cells between a and b, flux in at a, T(b) = ambient.
+        let cells = 400;
+        let dr = (B - A) / cells as f64;
+        let rc: Vec<f64> = (0..cells).map(|i| A + (i as f64 + 0.5) * dr).collect();
+        let cap: Vec<f64> = rc.iter().map(|r| mat.density * mat.specific_heat * r * dr).collect();
+        let face = |i: usize| A + i as f64 * dr; // face i between cells i−1 and i
+        let mut t1 = vec![ambient; cells];
+        let mut time = 0.0;
+        for target in [5.0, 20.0, 80.0] {
+            while time < target - 1e-9 {
+                let mut rhs = &th.capacity / dt * &t + &q;
+                for &d in &outer {
+                    rhs[d] = ambient;
+                }
+                t = lu.solve(&rhs).unwrap();
+                // Implicit Euler on the 1-D cells (tridiagonal, Thomas).
+                let g: Vec<f64> = (0..=cells).map(|i| mat.conductivity * face(i) / dr).collect();
+                let (mut lo, mut di, mut up, mut b) = (vec![0.0; cells], vec![0.0; cells], vec![0.0; cells], vec![0.0; cells]);
+                for i in 0..cells {
+                    di[i] = cap[i] / dt;
+                    b[i] = cap[i] / dt * t1[i];
+                    if i > 0 {
+                        lo[i] = -g[i];
+                        di[i] += g[i];
+                    } else {
+                        b[i] += flux * A;
+                    }
+                    if i + 1 < cells {
+                        up[i] = -g[i + 1];
+                        di[i] += g[i + 1];
+                    } else {
+                        // Half a cell to the wall held at ambient.
+                        di[i] += 2.0 * g[cells];
+                        b[i] += 2.0 * g[cells] * ambient;
+                    }
+                }
+                for i in 1..cells {
+                    let w = lo[i] / di[i - 1];
+                    di[i] -= w * up[i - 1];
+                    b[i] -= w * b[i - 1];
+                }
+                t1[cells - 1] = b[cells - 1] / di[cells - 1];
+                for i in (0..cells - 1).rev() {
+                    t1[i] = (b[i] - up[i] * t1[i + 1]) / di[i];
+                }
+                time += dt;
+            }
+            let fe = (0..m.n_circumferential).map(|j| t[m.node(0, j)]).sum::<f64>() / m.n_circumferential as f64;
+            // The reference at r = a: extrapolate half a cell with the imposed flux.
+            let reference = t1[0] + flux * 0.5 * dr / mat.conductivity;
+            eprintln!("t = {target} s: bore {fe:.3} °C against {reference:.3} °C");
+            assert!((fe - reference).abs() < 0.01 * (reference - ambient), "t = {target} s: {fe} vs {reference}");
+        }
+    }
 }

@@ -13,10 +13,13 @@
 
 mod assembly;
 mod conduction;
+mod material;
 mod mesh;
 mod plane_strain;
 mod quad4;
 
 pub use assembly::{SleeveMatrices, SleeveThermalMatrices};
+pub use conduction::Conduction;
+pub use material::{MATERIALS, SleeveMaterial};
 pub use mesh::RingMesh;
 pub use plane_strain::PlaneStrain;
