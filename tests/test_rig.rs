@@ -20,6 +20,16 @@ fn p(path: &Path) -> &str {
     path.to_str().unwrap()
 }
 
+/// `catcher simulate CASE --out RUN --quiet` with `--set` overrides; the run must succeed.
+fn simulate(case: &str, run: &Path, sets: &[&str]) {
+    let mut args = vec!["simulate", case, "--out", p(run), "--quiet"];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let out = catcher(&args);
+    assert!(out.status.success(), "catcher {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
 /// Section 7.3: with the measured 55.94 Hz and 30 % of each revolution out of
 /// contact, the rig is parametrically unstable where it whirled (½X while
 /// passing 5700 rpm, 1X near 3000 rpm) and stable between.
@@ -53,8 +63,7 @@ fn hill_measures_the_natural_frequency_from_a_0_rpm_drop() {
     let r = json(&["hill", case, "--out", p(&dir.path().join("hill")), "--json"]);
     let fn_hz = r["natural_frequency_hz"].as_f64().unwrap();
     let run = dir.path().join("bounce");
-    let out = catcher(&["simulate", case, "--out", p(&run), "--quiet", "--set", "drop.speed_rpm=0", "--set", "drop.duration_s=0.6"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    simulate(case, &run, &["drop.speed_rpm=0", "drop.duration_s=0.6"]);
     let s = json(&["spectrum", p(&run), "--from-s", "0.2", "--json"]);
     assert!((s["dominant_frequency_hz"].as_f64().unwrap() - fn_hz).abs() < 1e-6 * fn_hz, "{fn_hz} vs {}", s["dominant_frequency_hz"]);
     assert!((20.0..500.0).contains(&fn_hz), "a rotor bouncing on its AB: {fn_hz} Hz");
@@ -66,8 +75,7 @@ fn hill_measures_the_natural_frequency_from_a_0_rpm_drop() {
 fn the_full_spectrum_reads_the_backward_whirl_of_eq_113() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("drop");
-    let out = catcher(&["simulate", "studies/cases/ring-fixed-mu035.toml", "--out", p(&run), "--quiet", "--set", "drop.duration_s=0.35"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    simulate("studies/cases/ring-fixed-mu035.toml", &run, &["drop.duration_s=0.35"]);
     let s = json(&["spectrum", p(&run), "--from-s", "0.1", "--node", "0", "--waterfall", "--segment-s", "0.1", "--json"]);
     assert_eq!(s["bearing"], "left");
     let whirl = s["whirl_frequency_hz"].as_f64().unwrap();
@@ -111,18 +119,14 @@ fn vertical_and_horizontal_support_stiffness_act_on_their_own_axes() {
     let dir = tempfile::tempdir().unwrap();
     let bounce = |extra: &[&str]| -> f64 {
         let run = dir.path().join(format!("run{}", extra.len() + extra.first().map_or(0, |e| e.len())));
-        let mut args = vec!["simulate", "studies/cases/ring-soft-mu035.toml", "--out", p(&run), "--quiet"];
-        for s in ["drop.speed_rpm=0", "drop.duration_s=1.2", "bearing.support.stiffness_n_per_m=5e5", "bearing.support.damping_ns_per_m=20"] {
-            args.extend(["--set", s]);
-        }
-        args.extend(extra);
-        let out = catcher(&args);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let mut sets = vec!["drop.speed_rpm=0", "drop.duration_s=1.2", "bearing.support.stiffness_n_per_m=5e5", "bearing.support.damping_ns_per_m=20"];
+        sets.extend(extra);
+        simulate("studies/cases/ring-soft-mu035.toml", &run, &sets);
         json(&["spectrum", p(&run), "--from-s", "0.4", "--json"])["dominant_frequency_hz"].as_f64().unwrap()
     };
     let base = bounce(&[]);
-    let stiff_vertical = bounce(&["--set", "bearing.support.vertical_stiffness_n_per_m=2e6"]);
-    let stiff_horizontal = bounce(&["--set", "bearing.support.horizontal_stiffness_n_per_m=2e6"]);
+    let stiff_vertical = bounce(&["bearing.support.vertical_stiffness_n_per_m=2e6"]);
+    let stiff_horizontal = bounce(&["bearing.support.horizontal_stiffness_n_per_m=2e6"]);
     let ratio = stiff_vertical / base;
     assert!((1.85..2.02).contains(&ratio), "√4 = 2 less the shaft's compliance: {base} → {stiff_vertical} Hz ({ratio})");
     assert!((stiff_horizontal - base).abs() < 0.005 * base, "horizontal stiffness moved the vertical bounce: {base} → {stiff_horizontal}");
@@ -151,15 +155,9 @@ fn static_ab_load(case: &str, ab_node: usize) -> f64 {
 }
 
 fn history_mean(run: &Path, column: &str, from_s: f64) -> f64 {
-    let text = std::fs::read_to_string(run.join("history.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let (t, c) = (0, header.iter().position(|h| *h == column).unwrap());
-    let values: Vec<f64> = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect::<Vec<_>>())
-        .filter(|row| row[t] >= from_s)
-        .map(|row| row[c])
-        .collect();
+    let columns = catcher::report::parse_history_csv(&std::fs::read_to_string(run.join("history.csv")).unwrap()).unwrap();
+    let get = |name: &str| &columns.iter().find(|(h, _)| h == name).unwrap().1;
+    let values: Vec<f64> = get("time_s").iter().zip(get(column)).filter(|(t, _)| **t >= from_s).map(|(_, v)| *v).collect();
     values.iter().sum::<f64>() / values.len() as f64
 }
 
@@ -173,8 +171,7 @@ fn the_rig_rotor_bounces_at_the_texts_frequency_and_rests_its_weight_share_on_th
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("rig0");
     let case = "studies/cases/rig-0rpm.toml";
-    let out = catcher(&["simulate", case, "--out", p(&run), "--quiet"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    simulate(case, &run, &[]);
     let s = json(&["spectrum", p(&run), "--from-s", "0.2", "--json"]);
     let f = s["dominant_frequency_hz"].as_f64().unwrap();
     assert!((f - 55.94).abs() < 0.015 * 55.94, "bounce {f} Hz against the text's 55.94 Hz");
@@ -191,8 +188,7 @@ fn the_rig_rotor_bounces_at_the_texts_frequency_and_rests_its_weight_share_on_th
 fn the_rig_dropped_at_5800_rpm_whirls_forward_at_half_its_spin() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("rig5800");
-    let out = catcher(&["simulate", "studies/cases/rig-5800rpm.toml", "--out", p(&run), "--quiet", "--set", "drop.duration_s=1.2"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    simulate("studies/cases/rig-5800rpm.toml", &run, &["drop.duration_s=1.2"]);
     let s = json(&["spectrum", p(&run), "--from-s", "0.4", "--json"]);
     let (whirl, spin) = (s["whirl_frequency_hz"].as_f64().unwrap(), s["mean_rotor_speed_hz"].as_f64().unwrap());
     assert!(whirl > 0.0, "forward: {whirl} Hz");

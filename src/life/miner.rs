@@ -14,9 +14,14 @@ pub struct Damage {
     pub life: f64,
 }
 
+/// Damage n/N of one counted cycle (eq. 42's term): amplitude = range/2.
+pub fn cycle_damage(c: &Cycle, curve: &ShearSnCurve) -> f64 {
+    c.count / curve.cycles_to_failure(0.5 * c.range)
+}
+
 /// Damage of shear-stress cycles: amplitude = range/2 (mean stress not corrected).
 pub fn miner_damage(cycles: &[Cycle], curve: &ShearSnCurve) -> Damage {
-    let damage: f64 = cycles.iter().map(|c| c.count / curve.cycles_to_failure(0.5 * c.range)).sum();
+    let damage: f64 = cycles.iter().map(|c| cycle_damage(c, curve)).sum();
     Damage { damage, life: if damage > 0.0 { 1.0 / damage } else { f64::INFINITY } }
 }
 

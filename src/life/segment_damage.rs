@@ -21,6 +21,7 @@ use serde::Serialize;
 
 use crate::model::bearing::{AuxBearing, BallBearing, BallLoad};
 
+use super::miner::cycle_damage;
 use super::rainflow::{Cycle, RainflowCounter};
 use super::sn_curve::ShearSnCurve;
 
@@ -128,14 +129,12 @@ impl SegmentHistory {
         self.rising = rising;
     }
 
-    /// Eqs. (42)–(43) on cycles as they close: amplitude = range/2, mean stress
-    /// not corrected.
+    /// Eqs. (42)–(43) on cycles as they close.
     fn count(&mut self, cycles: Vec<Cycle>, (curve, calibrated): (&ShearSnCurve, Option<&ShearSnCurve>)) {
         for c in cycles {
-            let amplitude = 0.5 * c.range;
-            self.damage += c.count / curve.cycles_to_failure(amplitude);
+            self.damage += cycle_damage(&c, curve);
             if let Some(k) = calibrated {
-                self.damage_calibrated += c.count / k.cycles_to_failure(amplitude);
+                self.damage_calibrated += cycle_damage(&c, k);
             }
             if self.cycles.len() < KEPT_POINTS {
                 self.cycles.push(c);
@@ -285,7 +284,7 @@ mod tests {
         let value = |i: usize| {
             let x = i as f64;
             let tau = 4e8 * (1.0 + 0.5 * (0.013 * x).sin()) * (0.7 * x).sin();
-            if i % 17 == 0 { 0.0 } else { tau }
+            if i.is_multiple_of(17) { 0.0 } else { tau }
         };
         let mut h = SegmentHistory::new();
         let mut all = vec![0.0];

@@ -49,6 +49,19 @@ impl NodeReader {
     fn read(&self, eta: &[f64]) -> [f64; 2] {
         [dot4(&self.y, eta), dot4(&self.z, eta)]
     }
+    /// Adds the modal force of a linear spring–damper to ground at the node,
+    /// `F = −k x − c ẋ`.
+    #[inline]
+    fn load_spring(&self, stiffness: f64, damping: f64, eta: &[f64], eta_dot: &[f64], modal: &mut [f64]) {
+        let (p, v) = (self.read(eta), self.read(eta_dot));
+        self.load([-stiffness * p[0] - damping * v[0], -stiffness * p[1] - damping * v[1]], modal);
+    }
+    /// Energy of that spring, J.
+    #[inline]
+    fn spring_energy(&self, stiffness: f64, eta: &[f64]) -> f64 {
+        let p = self.read(eta);
+        0.5 * stiffness * (p[0] * p[0] + p[1] * p[1])
+    }
     /// Adds the modal force of a nodal force: `Φ_rowsᵀ F`.
     #[inline]
     fn load(&self, force: [f64; 2], modal: &mut [f64]) {
@@ -189,12 +202,10 @@ impl DropSystem {
                 - self.gravity_load[j] * eta[j];
         }
         for (a, r) in self.model.ambs.iter().zip(&self.amb_readers) {
-            let p = r.read(eta);
-            e += 0.5 * a.stiffness * (p[0] * p[0] + p[1] * p[1]);
+            e += r.spring_energy(a.stiffness, eta);
         }
         for (s, r) in &self.drop_supports {
-            let p = r.read(eta);
-            e += 0.5 * s.stiffness * (p[0] * p[0] + p[1] * p[1]);
+            e += r.spring_energy(s.stiffness, eta);
         }
         for (i, b) in self.model.bearings.iter().enumerate() {
             e += b.energy(&self.bearing_port(y, i), self.bearing_states(y, i));
@@ -285,16 +296,14 @@ impl OdeSystem for DropSystem {
         // Stage 4: external loads.
         for (a, r) in self.model.ambs.iter().zip(&self.amb_readers) {
             if a.is_active() {
-                let (p, v) = (r.read(eta), r.read(eta_dot));
-                r.load([-a.stiffness * p[0] - a.damping * v[0], -a.stiffness * p[1] - a.damping * v[1]], modal_force);
+                r.load_spring(a.stiffness, a.damping, eta, eta_dot, modal_force);
             }
         }
         for (u, r) in self.model.imbalances.iter().zip(&self.imbalance_readers) {
             r.load(u.force(angle, omega, spin_acceleration), modal_force);
         }
         for (s, r) in &self.drop_supports {
-            let (p, v) = (r.read(eta), r.read(eta_dot));
-            r.load([-s.stiffness * p[0] - s.damping * v[0], -s.stiffness * p[1] - s.damping * v[1]], modal_force);
+            r.load_spring(s.stiffness, s.damping, eta, eta_dot, modal_force);
         }
 
         // Stage 5: rotor, eq. (28) in modal coordinates.

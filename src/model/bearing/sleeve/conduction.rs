@@ -8,7 +8,7 @@
 //! per unit width, the units of the conduction matrix); β h² would be W/K·m⁻¹·m,
 //! off by a length. Eq. (100) has h, consistently.
 
-use super::quad4::{GAUSS_2X2, at};
+use super::quad4::{GAUSS_2X2, at, shape_product_integral};
 
 /// An isotropic conductor (k_y = k_z = k), over an axial width.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,17 +40,8 @@ impl Conduction {
 
     /// Consistent heat capacity t C_T ρ ∫ NᵀN dΩ, eq. (98), J/K.
     pub fn element_capacity(&self, x: &[[f64; 2]; 4]) -> [[f64; 4]; 4] {
-        let mut m = [[0.0; 4]; 4];
-        for &(p, w) in &GAUSS_2X2 {
-            let v = at(x, p);
-            let f = self.width * self.density * self.specific_heat * w * v.det_j;
-            for a in 0..4 {
-                for b in 0..4 {
-                    m[a][b] += f * v.n[a] * v.n[b];
-                }
-            }
-        }
-        m
+        let f = self.width * self.density * self.specific_heat;
+        shape_product_integral(x).map(|row| row.map(|v| f * v))
     }
 
     /// Convection β on an edge of length h: the conductance t β h/6 [[2, 1], [1, 2]]

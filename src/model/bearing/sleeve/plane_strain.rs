@@ -5,7 +5,7 @@
 //!
 //! Element dofs are `[y₁, z₁, y₂, z₂, y₃, z₃, y₄, z₄]`.
 
-use super::quad4::{GAUSS_2X2, at};
+use super::quad4::{GAUSS_2X2, at, shape_product_integral};
 
 /// An isotropic elastic material in plane strain, over an axial width.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,16 +54,13 @@ impl PlaneStrain {
 
     /// Consistent element mass, eq. (85).
     pub fn element_mass(&self, x: &[[f64; 2]; 4]) -> [[f64; 8]; 8] {
+        let nn = shape_product_integral(x);
+        let f = self.density * self.width;
         let mut m = [[0.0; 8]; 8];
-        for &(p, w) in &GAUSS_2X2 {
-            let v = at(x, p);
-            let f = self.density * self.width * w * v.det_j;
-            for a in 0..4 {
-                for b in 0..4 {
-                    let nn = f * v.n[a] * v.n[b];
-                    m[2 * a][2 * b] += nn;
-                    m[2 * a + 1][2 * b + 1] += nn;
-                }
+        for a in 0..4 {
+            for b in 0..4 {
+                m[2 * a][2 * b] = f * nn[a][b];
+                m[2 * a + 1][2 * b + 1] = f * nn[a][b];
             }
         }
         m

@@ -46,6 +46,21 @@ pub fn at(x: &[[f64; 2]; 4], p: [f64; 2]) -> PointValues {
     PointValues { n: shape(p), dn_dy, dn_dz, det_j }
 }
 
+/// ∫ NᵀN dΩ over the element (2 × 2 Gauss): the shape of its consistent mass
+/// (eq. 85) and heat capacity (eq. 98), m².
+pub fn shape_product_integral(x: &[[f64; 2]; 4]) -> [[f64; 4]; 4] {
+    let mut m = [[0.0; 4]; 4];
+    for &(p, w) in &GAUSS_2X2 {
+        let v = at(x, p);
+        for a in 0..4 {
+            for b in 0..4 {
+                m[a][b] += w * v.det_j * v.n[a] * v.n[b];
+            }
+        }
+    }
+    m
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
