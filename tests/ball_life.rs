@@ -24,7 +24,7 @@ fn run(name: &str, sets: &[&str]) -> DropResult {
 fn ball_bearing(sets: &[&str]) -> BallBearing {
     match case("ball-fixed-mu035", sets).model.bearings.remove(0) {
         AuxBearing::Ball(b) => b,
-        AuxBearing::Ring(_) => panic!("ball case"),
+        _ => panic!("ball case"),
     }
 }
 

@@ -73,7 +73,7 @@ fn bad_case_files_give_a_clear_error_and_status_2() {
     expect_bad_input(&reference().replacen("node = 0\ntype", "node = 40\ntype", 1), "node 40 is out of range");
     expect_bad_input(&reference().replacen("[drop]", "[drop]\nspeed_rmp = 3", 1), "unknown field `speed_rmp`");
     expect_bad_input(&reference().replacen("duration_s = 0.5", "", 1), "missing field `duration_s`");
-    expect_bad_input(&reference().replacen("type = \"ring\"", "type = \"sleeve\"", 1), "unknown variant `sleeve`");
+    expect_bad_input(&reference().replacen("type = \"ring\"", "type = \"bushing\"", 1), "unknown variant `bushing`, expected one of `ring`, `ball`, `sleeve`");
     expect_bad_input("this is not toml = = =", "bad.toml");
     expect_bad_input(
         &format!("{}\n[solver]\njacobian_reuse_steps = 0\n", reference()),

@@ -93,7 +93,7 @@ fn rolling_backward_whirl_settles_at_minus_spin_times_r_over_c() {
     let model = jeffcott(spin);
     let contact = match &model.bearings[0] {
         AuxBearing::Ring(r) => r.shaft.contact,
-        AuxBearing::Ball(_) => unreachable!(),
+        _ => unreachable!(),
     };
     let (expected, expected_force) = rolling_whirl(spin, &contact);
     assert!(expected.abs() > 1.5 * omega_n);

@@ -73,6 +73,12 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
                 bearings.push(AuxBearing::Ball(build_ball(ball, i, &rotor, gravity, base_dir, &mut notes)?));
                 continue;
             }
+            BearingSpec::Sleeve(sleeve) => {
+                let f = |name: &str| format!("bearing[{i}] '{}'.{name}", sleeve.name);
+                let at = node(&f("node"), sleeve.node, n_nodes)?;
+                bearings.push(AuxBearing::Sleeve(Box::new(super::sleeve::build_sleeve(sleeve, &f, at, rotor.surface_radius(at), gravity)?)));
+                continue;
+            }
         };
         let f = |name: &str| format!("bearing[{i}] '{}'.{name}", r.name);
         let at = node(&f("node"), r.node, n_nodes)?;
@@ -183,7 +189,7 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
     })
 }
 
-fn build_friction(fr: &FrictionSpec, f: &dyn Fn(&str) -> String) -> Result<StribeckFriction, CaseError> {
+pub(super) fn build_friction(fr: &FrictionSpec, f: &dyn Fn(&str) -> String) -> Result<StribeckFriction, CaseError> {
     let mu_dynamic = in_range(&f("friction.mu_dynamic"), fr.mu_dynamic, 0.0, 10.0)?;
     Ok(StribeckFriction {
         mu_static: fr.mu_static.map_or(Ok(mu_dynamic), |m| in_range(&f("friction.mu_static"), m, 0.0, 10.0))?,
@@ -361,18 +367,7 @@ fn build_ball(
     let g = ball_geometry(b, &f)?;
     let bore = positive(&f("bore_mm"), g.bore_mm)? * MM;
     let shaft_radius = rotor.surface_radius(at);
-    if (bore / 2.0 - (shaft_radius + clearance)).abs() > 1e-6 {
-        return Err(CaseError::invalid(
-            f("bore_mm"),
-            format!(
-                "must equal the shaft diameter at node {at} ({:.3} mm) plus twice clearance_mm ({:.3} mm) = {:.3} mm, got {}",
-                2.0 * shaft_radius / MM,
-                clearance / MM,
-                2.0 * (shaft_radius + clearance) / MM,
-                g.bore_mm
-            ),
-        ));
-    }
+    check_bore(&f("bore_mm"), at, shaft_radius, clearance, g.bore_mm)?;
     let d = positive(&f("ball_diameter_mm"), g.ball_diameter_mm)? * MM;
     let dm = positive(&f("pitch_diameter_mm"), g.pitch_diameter_mm)? * MM;
     let width = positive(&f("width_mm"), g.width_mm)? * MM;
@@ -573,28 +568,50 @@ fn build_rotor(r: &RotorSpec) -> Result<Rotor, CaseError> {
     }
     let damping = match &r.damping {
         None => RayleighDamping::default(),
-        Some(d) => match (d.zeta, d.frequencies_hz, d.alpha_m_per_s, d.alpha_k_s) {
-            (Some(z), Some([f1, f2]), None, None) => {
-                let z = in_range("rotor.damping.zeta", z, 0.0, 10.0)?;
-                let f1 = positive("rotor.damping.frequencies_hz[0]", f1)?;
-                let f2 = positive("rotor.damping.frequencies_hz[1]", f2)?;
-                if f1 == f2 {
-                    return Err(CaseError::invalid("rotor.damping.frequencies_hz", "the two frequencies must differ"));
-                }
-                let w = 2.0 * std::f64::consts::PI;
-                RayleighDamping::from_two_frequencies(w * f1, z, w * f2, z)
-            }
-            (None, None, am, ak) if am.is_some() || ak.is_some() => RayleighDamping {
-                alpha_m: non_negative("rotor.damping.alpha_m_per_s", am.unwrap_or(0.0))?,
-                alpha_k: non_negative("rotor.damping.alpha_k_s", ak.unwrap_or(0.0))?,
-            },
-            _ => {
-                return Err(CaseError::invalid(
-                    "rotor.damping",
-                    "give either `zeta` with `frequencies_hz = [f1, f2]` (eq. 87) or `alpha_m_per_s`/`alpha_k_s`",
-                ));
-            }
-        },
+        Some(d) => rayleigh("rotor.damping", d)?,
     };
     Ok(Rotor { elements, disks, damping, supports })
+}
+
+/// Proportional damping from ratios at two frequencies (eq. 87) or from the
+/// coefficients; `field` names the table in errors.
+pub(super) fn rayleigh(field: &str, d: &DampingSpec) -> Result<RayleighDamping, CaseError> {
+    let f = |name: &str| format!("{field}.{name}");
+    match (d.zeta, d.frequencies_hz, d.alpha_m_per_s, d.alpha_k_s) {
+        (Some(z), Some([f1, f2]), None, None) => {
+            let z = in_range(&f("zeta"), z, 0.0, 10.0)?;
+            let f1 = positive(&f("frequencies_hz[0]"), f1)?;
+            let f2 = positive(&f("frequencies_hz[1]"), f2)?;
+            if f1 == f2 {
+                return Err(CaseError::invalid(f("frequencies_hz"), "the two frequencies must differ"));
+            }
+            let w = 2.0 * std::f64::consts::PI;
+            Ok(RayleighDamping::from_two_frequencies(w * f1, z, w * f2, z))
+        }
+        (None, None, am, ak) if am.is_some() || ak.is_some() => Ok(RayleighDamping {
+            alpha_m: non_negative(&f("alpha_m_per_s"), am.unwrap_or(0.0))?,
+            alpha_k: non_negative(&f("alpha_k_s"), ak.unwrap_or(0.0))?,
+        }),
+        _ => Err(CaseError::invalid(
+            field,
+            "give either `zeta` with `frequencies_hz = [f1, f2]` (eq. 87) or `alpha_m_per_s`/`alpha_k_s`",
+        )),
+    }
+}
+
+/// A bore (mm) must equal the shaft's diameter at node `at` plus twice the clearance.
+pub(super) fn check_bore(field: &str, at: usize, shaft_radius: f64, clearance: f64, bore_mm: f64) -> Result<(), CaseError> {
+    if (bore_mm * MM / 2.0 - (shaft_radius + clearance)).abs() > 1e-6 {
+        return Err(CaseError::invalid(
+            field,
+            format!(
+                "must equal the shaft diameter at node {at} ({:.3} mm) plus twice clearance_mm ({:.3} mm) = {:.3} mm, got {}",
+                2.0 * shaft_radius / MM,
+                clearance / MM,
+                2.0 * (shaft_radius + clearance) / MM,
+                bore_mm
+            ),
+        ));
+    }
+    Ok(())
 }

@@ -11,6 +11,7 @@ mod damper;
 mod error;
 mod overrides;
 mod ranges;
+mod sleeve;
 mod spec;
 mod tagged;
 mod wavy_spring;

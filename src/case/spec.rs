@@ -130,14 +130,16 @@ pub struct AmbSpec {
 pub enum BearingSpec {
     Ring(RingSpec),
     Ball(BallSpec),
+    Sleeve(SleeveSpec),
 }
 
 impl<'de> Deserialize<'de> for BearingSpec {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let (name, body) = super::tagged::split(d, "type", &["ring", "ball"])?;
+        let (name, body) = super::tagged::split(d, "type", &["ring", "ball", "sleeve"])?;
         Ok(match name.as_str() {
             "ring" => Self::Ring(super::tagged::body(body)?),
-            _ => Self::Ball(super::tagged::body(body)?),
+            "ball" => Self::Ball(super::tagged::body(body)?),
+            _ => Self::Sleeve(super::tagged::body(body)?),
         })
     }
 }
@@ -147,12 +149,15 @@ impl BearingSpec {
         match self {
             BearingSpec::Ring(r) => &r.name,
             BearingSpec::Ball(b) => &b.name,
+            BearingSpec::Sleeve(s) => &s.name,
         }
     }
-    pub fn support(&self) -> &SupportSpec {
+    /// The race's support (the sleeve has its own mount instead).
+    pub fn support(&self) -> Option<&SupportSpec> {
         match self {
-            BearingSpec::Ring(r) => &r.support,
-            BearingSpec::Ball(b) => &b.support,
+            BearingSpec::Ring(r) => Some(&r.support),
+            BearingSpec::Ball(b) => Some(&b.support),
+            BearingSpec::Sleeve(_) => None,
         }
     }
 }
@@ -163,7 +168,7 @@ impl CaseSpec {
     pub fn input_files(&self) -> Vec<String> {
         let mut files = Vec::new();
         for b in &self.bearing {
-            if let SupportSpec::Oring(OringSpec { data, model, .. }) = b.support() {
+            if let Some(SupportSpec::Oring(OringSpec { data, model, .. })) = b.support() {
                 files.extend(data.iter().cloned());
                 files.extend(model.iter().cloned());
             }
@@ -365,6 +370,136 @@ fn default_f_outer() -> f64 {
 }
 fn steel_density() -> f64 {
     7850.0
+}
+
+/// Sleeve (bushing) bearing, chapter VI: an elastic, heat-conducting ring of
+/// 4-node quadrilaterals in plane strain against the rigid rotor surface.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleeveSpec {
+    pub name: String,
+    pub node: usize,
+    /// Radial clearance between the shaft and the bore, mm.
+    pub clearance_mm: f64,
+    /// Bore diameter, mm; default the shaft's diameter plus twice the clearance (it must equal that).
+    pub bore_mm: Option<f64>,
+    pub outer_diameter_mm: f64,
+    /// Axial width, mm.
+    pub width_mm: f64,
+    /// `bronze`, `steel` or `aluminium` (Table 14); the fields below override it one by one.
+    #[serde(default = "default_sleeve_material")]
+    pub material: String,
+    pub e_pa: Option<f64>,
+    pub nu: Option<f64>,
+    pub density_kg_m3: Option<f64>,
+    pub specific_heat_j_per_kg_k: Option<f64>,
+    pub conductivity_w_per_m_k: Option<f64>,
+    pub expansion_per_k: Option<f64>,
+    pub yield_strength_pa: Option<f64>,
+    /// Elements through the wall and round the ring; default 2 × 24 (section 6.4).
+    #[serde(default)]
+    pub mesh: SleeveMeshSpec,
+    /// Friction at the bore; default the material's unlubricated μ_d (Table 14), ε_f 1e4 s/m.
+    pub friction: Option<FrictionSpec>,
+    /// The sleeve's outer surface: on springs (Table 14) or fixed.
+    pub support: SleeveSupportSpec,
+    /// Proportional damping, eqs. (86)–(87); default ζ 0.01 (Table 13) at 1 and 20 kHz.
+    #[serde(default = "default_sleeve_damping")]
+    pub damping: DampingSpec,
+    /// Penalty stiffness of a bore node as a multiple of the sleeve's largest
+    /// stiffness entry; the text's 1e4 is the default.
+    #[serde(default = "default_penalty_factor")]
+    pub penalty_factor: f64,
+    /// `guyan` (the surface nodes, eqs. 65–70) or `full` (the reference).
+    #[serde(default)]
+    pub reduction: ReductionSpec,
+    /// The sleeve's modes up to this frequency are dynamic, the rest
+    /// quasi-static (modal acceleration), Hz; default 20 kHz.
+    #[serde(default = "default_sleeve_cutoff")]
+    pub modal_cutoff_hz: f64,
+    #[serde(default)]
+    pub thermal: SleeveThermalSpec,
+}
+
+fn default_sleeve_material() -> String {
+    "bronze".into()
+}
+fn default_sleeve_cutoff() -> f64 {
+    20_000.0
+}
+fn default_penalty_factor() -> f64 {
+    1e4
+}
+fn default_sleeve_damping() -> DampingSpec {
+    DampingSpec { zeta: Some(0.01), frequencies_hz: Some([1000.0, 20000.0]), alpha_m_per_s: None, alpha_k_s: None }
+}
+
+/// The sleeve's mesh, Tables 11 and 13.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleeveMeshSpec {
+    pub radial: usize,
+    pub circumferential: usize,
+}
+
+impl Default for SleeveMeshSpec {
+    fn default() -> Self {
+        Self { radial: 2, circumferential: 24 }
+    }
+}
+
+/// How the sleeve is held: a spring and damper per outer node in y and z (Table 14), or fixed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum SleeveSupportSpec {
+    Springs(SleeveSpringsSpec),
+    Fixed(SleeveFixedSpec),
+}
+
+impl<'de> Deserialize<'de> for SleeveSupportSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let (name, body) = super::tagged::split(d, "type", &["springs", "fixed"])?;
+        Ok(match name.as_str() {
+            "springs" => Self::Springs(super::tagged::body(body)?),
+            _ => Self::Fixed(super::tagged::body(body)?),
+        })
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleeveSpringsSpec {
+    /// Stiffness of each spring, N/m (Table 14: 4.6e7).
+    pub stiffness_n_per_m: f64,
+    /// Damping of each spring, N·s/m (Table 14: 278).
+    #[serde(default)]
+    pub damping_ns_per_m: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleeveFixedSpec {}
+
+/// The sleeve's temperature field (section 6.1.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleeveThermalSpec {
+    /// Model heat and thermal expansion; default true.
+    #[serde(default = "yes")]
+    pub enabled: bool,
+    /// Convection on the bore, W/(m²·K); default 20 (Table 12).
+    #[serde(default = "default_bore_convection")]
+    pub bore_convection_w_per_m2_k: f64,
+}
+
+impl Default for SleeveThermalSpec {
+    fn default() -> Self {
+        Self { enabled: true, bore_convection_w_per_m2_k: default_bore_convection() }
+    }
+}
+
+fn default_bore_convection() -> f64 {
+    20.0
 }
 
 /// Lumped rigid-race bearing.

@@ -90,10 +90,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let mut film = None;
     let mut cage_only = case.model.clone();
     for b in &mut cage_only.bearings {
-        let support = match b {
-            catcher::model::bearing::AuxBearing::Ball(x) => &mut x.support,
-            catcher::model::bearing::AuxBearing::Ring(x) => &mut x.support,
-        };
+        let Some(support) = b.support_mut() else { continue };
         if let catcher::model::support::Support::Sfd(d) = support {
             if film.is_none() {
                 film = Some(film_cost(d));

@@ -35,7 +35,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .iter()
         .find_map(|b| match b {
             AuxBearing::Ball(ball) => Some(ball.fatigue.curve),
-            AuxBearing::Ring(_) => None,
+            AuxBearing::Ring(_) | AuxBearing::Sleeve(_) => None,
         })
         .ok_or_else(|| UsageError("the case has no bearing with a fatigue model (type = \"ball\")".into()))?;
     eprintln!("simulating {} ({} s) ...", case.name, case.settings.duration);

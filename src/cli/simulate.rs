@@ -83,6 +83,18 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             );
         }
     }
+    for b in &s.bearings {
+        if let (Some(stress), Some(y)) = (b.max_von_mises_pa, b.yield_strength_pa) {
+            let flag = if stress > y { "ABOVE yield: the sleeve yields, its elastic model no longer holds there" } else { "below yield" };
+            println!(
+                "  bearing {:<8} sleeve: max excursion {:.2} µm, max von Mises {:.1} MPa ({flag}, {:.0} MPa)",
+                b.name,
+                b.max_excursion_m * 1e6,
+                stress * 1e-6,
+                y * 1e-6
+            );
+        }
+    }
     println!("  max deflection ratio {:.3}, final rotor speed {:.0} rpm", s.max_deflection_ratio, s.final_rotor_speed_rpm);
     println!("  results in {}", a.out.display());
     if let Some(e) = &s.error {

@@ -2,7 +2,6 @@
 //! wavy friction spring of the case alone under a static load on its race,
 //! friction-free (chapter IV, Figs. 46–47).
 
-use catcher::model::bearing::AuxBearing;
 use catcher::model::component::Component;
 use catcher::model::support::Support;
 use catcher::model::support::wavy_spring::{Reduction, WavySpring, bump_foil_stiffness, node_load, race_load};
@@ -33,11 +32,7 @@ fn springs(case: &catcher::case::BuiltCase) -> Vec<(&str, &WavySpring)> {
         .bearings
         .iter()
         .filter_map(|b| {
-            let support = match b {
-                AuxBearing::Ball(x) => &x.support,
-                AuxBearing::Ring(x) => &x.support,
-            };
-            if let Support::WavySpring(w) = support { Some((b.name(), w)) } else { None }
+            if let Some(Support::WavySpring(w)) = b.support() { Some((b.name(), w)) } else { None }
         })
         .collect()
 }

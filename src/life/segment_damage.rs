@@ -69,7 +69,7 @@ pub trait DamageTracker: Send {
 /// The damage tracker of a bearing type that has a fatigue model.
 pub fn damage_tracker(bearing: &AuxBearing) -> Option<Box<dyn DamageTracker>> {
     match bearing {
-        AuxBearing::Ring(_) => None,
+        AuxBearing::Ring(_) | AuxBearing::Sleeve(_) => None,
         AuxBearing::Ball(b) => Some(Box::new(InnerRaceDamage::new(b))),
     }
 }

@@ -54,6 +54,23 @@ pub struct ContactReport {
     /// Temperature rises of the thermal network's nodes, K (shaft, inner race,
     /// balls, outer race, housing), for bearings that model heat.
     pub temperature_rises: Option<[f64; 5]>,
+    /// Largest von Mises stress in the bearing's body, Pa, for bearings with
+    /// an elastic body (the sleeve).
+    pub peak_von_mises_pa: Option<f64>,
+    /// Hottest temperature rise of the bearing's body, K, for bearings with a
+    /// temperature field (the sleeve).
+    pub hottest_rise_k: Option<f64>,
+}
+
+impl ContactReport {
+    /// Hottest temperature rise the report carries, K, whichever model it comes from.
+    pub fn hottest(&self) -> Option<f64> {
+        let network = self.temperature_rises.map(|t| t.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        match (network, self.hottest_rise_k) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        }
+    }
 }
 
 /// Entries a [`StiffTerm`] may name among a component's own states.

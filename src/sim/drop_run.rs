@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use crate::life::{DamageReport, DamageTracker, damage_tracker};
-use crate::model::component::{Component, ContactReport};
+use crate::model::component::{Component, ContactReport, RotorPort};
 
 use super::dopri5::Dopri5;
 use super::drop_system::{DropModel, DropSystem};
@@ -87,6 +87,16 @@ pub struct DropResult {
     pub damage: Vec<Option<DamageReport>>,
     /// State at the last accepted step (the drop's end, or where it stopped).
     pub final_state: Vec<f64>,
+    /// Each bearing at the accepted step where its contact force peaked, and at the end.
+    pub snapshots: Vec<(BearingSnapshot, BearingSnapshot)>,
+}
+
+/// A bearing at one instant: the rotor's motion at it and its own states.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingSnapshot {
+    pub t: f64,
+    pub port: RotorPort,
+    pub states: Vec<f64>,
 }
 
 /// Simulates a drop. `progress` is called now and then with the simulated time.
@@ -133,6 +143,10 @@ struct BearingTrack {
     last_drag_power: [f64; 2],
     sample_position: [f64; 2],
     max_temperature_rise: Option<f64>,
+    max_excursion: f64,
+    max_von_mises: Option<f64>,
+    /// The bearing at the step its contact force peaked (for field plots).
+    peak: Option<BearingSnapshot>,
     /// Orbit angle turned in each of the last samples, and whether the shaft touched then.
     window: std::collections::VecDeque<(f64, bool)>,
 }
@@ -196,6 +210,9 @@ impl<'a> Recorder<'a> {
                 last_drag_power: [0.0; 2],
                 sample_position: [0.0, 0.0],
                 max_temperature_rise: None,
+                max_excursion: f64::NEG_INFINITY,
+                max_von_mises: None,
+                peak: None,
                 window: Default::default(),
             })
             .collect();
@@ -228,10 +245,17 @@ impl<'a> Recorder<'a> {
             let bearing = &self.system.model.bearings[i];
             let c = bearing.clearance();
             let port = self.system.bearing_port(y, i);
-            let report = bearing.report(&port, self.system.bearing_states(y, i));
+            let states = self.system.bearing_states(y, i);
+            let report = bearing.report(&port, states);
+            if report.normal_force > track.peak_force || track.peak.is_none() {
+                track.peak = Some(BearingSnapshot { t, port, states: states.to_vec() });
+            }
             track.peak_force = track.peak_force.max(report.normal_force);
-            if let Some(rises) = report.temperature_rises {
-                let hottest = rises.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            track.max_excursion = track.max_excursion.max(port.position[0].hypot(port.position[1]) - c);
+            if let Some(s) = report.peak_von_mises_pa {
+                track.max_von_mises = Some(track.max_von_mises.map_or(s, |m: f64| m.max(s)));
+            }
+            if let Some(hottest) = report.hottest() {
                 track.max_temperature_rise = Some(track.max_temperature_rise.map_or(hottest, |m: f64| m.max(hottest)));
             }
             track.max_penetration = track.max_penetration.max(report.penetration);
@@ -362,6 +386,10 @@ impl<'a> Recorder<'a> {
                 max_subsurface_shear_pa: damage[i].as_ref().map(|d| d.max_subsurface_shear_pa),
                 max_temperature_rise_k: track.max_temperature_rise,
                 final_temperature_rises_k: report.temperature_rises,
+                max_excursion_m: track.max_excursion,
+                max_von_mises_pa: track.max_von_mises,
+                yield_strength_pa: b.yield_strength(),
+                above_yield: track.max_von_mises.zip(b.yield_strength()).map(|(s, y)| s > y),
             });
         }
         let ambs: Vec<AmbSummary> = sys
@@ -402,6 +430,8 @@ impl<'a> Recorder<'a> {
             fatigue_life_drops_calibrated: bearings.iter().filter_map(|b| b.fatigue_life_drops_calibrated).reduce(f64::min),
             max_subsurface_shear_pa: bearings.iter().filter_map(|b| b.max_subsurface_shear_pa).reduce(f64::max),
             max_temperature_rise_k: bearings.iter().filter_map(|b| b.max_temperature_rise_k).reduce(f64::max),
+            max_von_mises_pa: bearings.iter().filter_map(|b| b.max_von_mises_pa).reduce(f64::max),
+            above_yield: bearings.iter().filter_map(|b| b.above_yield).reduce(|a, b| a || b),
             simulated_time_s: stats.t_end,
             integrator: integrator.to_string(),
             steps: stats.steps,
@@ -414,7 +444,13 @@ impl<'a> Recorder<'a> {
             bearings,
             ambs,
         };
-        DropResult { summary, history: self.history, damage, final_state: self.last_y }
+        let snapshots = (0..self.bearings.len())
+            .map(|i| {
+                let end = BearingSnapshot { t: stats.t_end, port: sys.bearing_port(y, i), states: sys.bearing_states(y, i).to_vec() };
+                (self.bearings[i].peak.take().unwrap_or_else(|| end.clone()), end)
+            })
+            .collect();
+        DropResult { summary, history: self.history, damage, final_state: self.last_y, snapshots }
     }
 }
 

@@ -17,7 +17,7 @@ use crate::model::bearing::AuxBearing;
 use crate::model::component::{Component, ContactReport, RotorPort, StiffTerm};
 use crate::model::rotor::{Dof, Imbalance, LinearSupport, RayleighDamping, Rotor, dof_index};
 
-use super::modal_basis::ModalBasis;
+use crate::model::modal_basis::ModalBasis;
 use super::low_rank::LowRankJacobian;
 use super::ode::OdeSystem;
 

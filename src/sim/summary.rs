@@ -58,6 +58,21 @@ pub struct BearingSummary {
     /// Temperature rises at the end of the drop, K: shaft, inner race, balls,
     /// outer race, housing.
     pub final_temperature_rises_k: Option<[f64; 5]>,
+    /// The shaft's largest excursion beyond the clearance relative to the
+    /// housing, m: the give of the race or sleeve and its mount included (the
+    /// text's "penetration" of a sleeve, Fig. 84).
+    #[serde(default)]
+    pub max_excursion_m: f64,
+    /// Largest von Mises stress in the bearing's body, Pa (the sleeve).
+    #[serde(default)]
+    pub max_von_mises_pa: Option<f64>,
+    /// Yield strength of that body, Pa.
+    #[serde(default)]
+    pub yield_strength_pa: Option<f64>,
+    /// Whether the stress passed the yield strength: the body yields there
+    /// and its elastic model no longer holds.
+    #[serde(default)]
+    pub above_yield: Option<bool>,
 }
 
 /// Per magnetic bearing.
@@ -98,6 +113,12 @@ pub struct DropSummary {
     pub max_subsurface_shear_pa: Option<f64>,
     /// Largest temperature rise over the bearings, K.
     pub max_temperature_rise_k: Option<f64>,
+    /// Largest von Mises stress over the bearings' bodies, Pa.
+    #[serde(default)]
+    pub max_von_mises_pa: Option<f64>,
+    /// Whether any bearing body passed its yield strength.
+    #[serde(default)]
+    pub above_yield: Option<bool>,
     pub simulated_time_s: f64,
     pub integrator: String,
     pub steps: u64,

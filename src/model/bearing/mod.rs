@@ -10,6 +10,7 @@ pub use ball::{BallBearing, BallLoad, FatigueSettings};
 pub use drag_torque::DragTorque;
 pub use ring::RingBearing;
 
+use crate::model::support::Support;
 use crate::model::component::{Component, ContactReport, PortLoad, RotorPort, StiffTerm};
 
 /// The auxiliary bearing types catcher knows, dispatched statically.
@@ -19,6 +20,35 @@ pub enum AuxBearing {
     Ring(RingBearing),
     /// Ball-by-ball bearing ("ball" type).
     Ball(BallBearing),
+    /// Elastic, heat-conducting sleeve ("sleeve" type, chapter VI).
+    Sleeve(Box<sleeve::SleeveBearing>),
+}
+
+impl AuxBearing {
+    /// The race's support, for the types mounted on one (the sleeve carries its own mount).
+    pub fn support(&self) -> Option<&Support> {
+        match self {
+            AuxBearing::Ring(r) => Some(&r.support),
+            AuxBearing::Ball(b) => Some(&b.support),
+            AuxBearing::Sleeve(_) => None,
+        }
+    }
+
+    pub fn support_mut(&mut self) -> Option<&mut Support> {
+        match self {
+            AuxBearing::Ring(r) => Some(&mut r.support),
+            AuxBearing::Ball(b) => Some(&mut b.support),
+            AuxBearing::Sleeve(_) => None,
+        }
+    }
+
+    /// Yield strength of the bearing body whose stress the results report, Pa.
+    pub fn yield_strength(&self) -> Option<f64> {
+        match self {
+            AuxBearing::Sleeve(s) => Some(s.material.yield_strength),
+            _ => None,
+        }
+    }
 }
 
 macro_rules! dispatch {
@@ -26,6 +56,7 @@ macro_rules! dispatch {
         match $self {
             AuxBearing::Ring($b) => $e,
             AuxBearing::Ball($b) => $e,
+            AuxBearing::Sleeve($b) => $e,
         }
     };
 }

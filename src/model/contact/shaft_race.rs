@@ -103,6 +103,7 @@ impl ShaftRaceContact {
             load_drag_power: 0.0,
             viscous_drag_power: 0.0,
             temperature_rises,
+            ..Default::default()
         }
     }
 

@@ -27,6 +27,9 @@ pub struct SleeveMaterial {
     pub expansion: f64,
     /// Unlubricated dynamic friction against the steel shaft.
     pub mu_dynamic: f64,
+    /// Yield strength, Pa: the values section 6.4–6.5 compares its stresses
+    /// with (bronze 144 MPa, aluminium 137 MPa, stainless steel 206 MPa, its ref. [23]).
+    pub yield_strength: f64,
 }
 
 /// The names a case may give.
@@ -44,6 +47,7 @@ impl SleeveMaterial {
                 conductivity: 47.0,
                 expansion: 1.8e-5,
                 mu_dynamic: 0.3,
+                yield_strength: 144e6,
             }),
             "steel" => Some(Self {
                 e: 189.6e9,
@@ -53,6 +57,7 @@ impl SleeveMaterial {
                 conductivity: 14.9,
                 expansion: 17.3e-6,
                 mu_dynamic: 0.5,
+                yield_strength: 206e6,
             }),
             "aluminium" | "aluminum" => Some(Self {
                 e: 71.7e9,
@@ -62,6 +67,7 @@ impl SleeveMaterial {
                 conductivity: 177.0,
                 expansion: 23.2e-6,
                 mu_dynamic: 0.61,
+                yield_strength: 137e6,
             }),
             _ => None,
         }

@@ -87,6 +87,34 @@ impl PlaneStrain {
     }
 }
 
+impl PlaneStrain {
+    /// Stresses at the element's centre `[σ_yy, σ_zz, τ_yz, σ_axial]`, Pa, for
+    /// element displacements `u` and nodal temperature rises `delta_t`:
+    /// σ = D (B u − ε₀) (eq. 81 with the thermal strain of eqs. 101–102), and
+    /// the axial stress of plane strain, σ_axial = ν(σ_yy + σ_zz) − E α ΔT.
+    pub fn centre_stress(&self, x: &[[f64; 2]; 4], u: &[f64; 8], alpha: f64, delta_t: &[f64; 4]) -> [f64; 4] {
+        let v = at(x, [0.0, 0.0]);
+        let b = strain_displacement(&v.dn_dy, &v.dn_dz);
+        let dt: f64 = (0..4).map(|k| v.n[k] * delta_t[k]).sum();
+        let thermal = (1.0 + self.nu) * alpha * dt;
+        let mut eps = [0.0; 3];
+        for i in 0..3 {
+            eps[i] = (0..8).map(|c| b[i][c] * u[c]).sum();
+        }
+        eps[0] -= thermal;
+        eps[1] -= thermal;
+        let d = self.material();
+        let s: [f64; 3] = std::array::from_fn(|i| (0..3).map(|m| d[i][m] * eps[m]).sum());
+        [s[0], s[1], s[2], self.nu * (s[0] + s[1]) - self.e * alpha * dt]
+    }
+}
+
+/// Von Mises equivalent stress of `[σ_yy, σ_zz, τ_yz, σ_axial]`, Pa.
+pub fn von_mises(s: &[f64; 4]) -> f64 {
+    let [a, b, t, c] = *s;
+    (0.5 * ((a - b).powi(2) + (b - c).powi(2) + (c - a).powi(2)) + 3.0 * t * t).sqrt()
+}
+
 /// B with ε = [ε_yy, ε_zz, γ_yz] = B u.
 fn strain_displacement(dn_dy: &[f64; 4], dn_dz: &[f64; 4]) -> [[f64; 8]; 3] {
     let mut b = [[0.0; 8]; 3];

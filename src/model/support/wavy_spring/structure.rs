@@ -2,13 +2,13 @@
 //!
 //! Degrees of freedom: (y, z, θ) per node, global. The reduction keeps the
 //! translations of the contact nodes (local nodes 3 and 6 of every bump,
-//! Fig. 44) and condenses the rest statically: `q = T_GY q_r` with
-//! `T_GY = [I; −K_cc⁻¹ K_cr]` (eq. 70), reduced stiffness
-//! `K_rr − K_rc K_cc⁻¹ K_cr` (eq. 68). The mass is the consistent mass
-//! reduced the same way, `T_GYᵀ M T_GY`; eq. (67) keeps only `m_rr`, which
-//! drops the inertia of the condensed nodes (docs/assumptions.md).
+//! Fig. 44) and condenses the rest statically
+//! ([`crate::model::linear_structure::guyan`]).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
+
+pub use crate::model::linear_structure::{Reduced, solve_static};
+use crate::model::linear_structure::guyan;
 
 use super::beam::{BeamElement, StripSection};
 use super::geometry::WavySpringGeometry;
@@ -23,17 +23,6 @@ pub struct SpringStructure {
     pub elements: Vec<(usize, usize)>,
     pub stiffness: DMatrix<f64>,
     pub mass: DMatrix<f64>,
-}
-
-/// A reduction to some of the degrees of freedom.
-#[derive(Debug, Clone)]
-pub struct Reduced {
-    /// Retained degrees of freedom of the full model, in order.
-    pub retained: Vec<usize>,
-    pub stiffness: DMatrix<f64>,
-    pub mass: DMatrix<f64>,
-    /// Full displacements from retained ones, `q = T q_r` (eq. 69), n × n_r.
-    pub transformation: DMatrix<f64>,
 }
 
 impl SpringStructure {
@@ -73,52 +62,16 @@ impl SpringStructure {
         self.stiffness.diagonal().iter().fold(0.0, |m, v| m.max(v.abs()))
     }
 
-    /// Guyan reduction to `retained` (eqs. 65–70). `extra` is a stiffness added
-    /// to the full model first (supports), zero for the free spring.
+    /// Guyan reduction to `retained` (eqs. 65–70).
     pub fn guyan(&self, retained: &[usize]) -> Result<Reduced, String> {
-        let n = self.n_dof();
-        let mut is_retained = vec![false; n];
-        for &r in retained {
-            is_retained[r] = true;
-        }
-        let condensed: Vec<usize> = (0..n).filter(|&i| !is_retained[i]).collect();
-        let pick = |m: &DMatrix<f64>, rows: &[usize], cols: &[usize]| DMatrix::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])]);
-        let k_cc = pick(&self.stiffness, &condensed, &condensed);
-        let k_cr = pick(&self.stiffness, &condensed, retained);
-        let chol = k_cc.cholesky().ok_or("the condensed stiffness K_cc is singular: every node must connect to a retained node")?;
-        let back = -chol.solve(&k_cr);
-        let mut transformation = DMatrix::zeros(n, retained.len());
-        for (j, &r) in retained.iter().enumerate() {
-            transformation[(r, j)] = 1.0;
-        }
-        for (i, &c) in condensed.iter().enumerate() {
-            for j in 0..retained.len() {
-                transformation[(c, j)] = back[(i, j)];
-            }
-        }
-        let stiffness = transformation.transpose() * &self.stiffness * &transformation;
-        let mass = transformation.transpose() * &self.mass * &transformation;
-        Ok(Reduced { retained: retained.to_vec(), stiffness: 0.5 * (&stiffness + stiffness.transpose()), mass: 0.5 * (&mass + mass.transpose()), transformation })
+        guyan(&self.stiffness, &self.mass, retained)
     }
-}
-
-/// Static displacement `K u = f` with `fixed` degrees of freedom held at zero.
-pub fn solve_static(stiffness: &DMatrix<f64>, force: &DVector<f64>, fixed: &[usize]) -> Result<DVector<f64>, String> {
-    let n = stiffness.nrows();
-    let free: Vec<usize> = (0..n).filter(|i| !fixed.contains(i)).collect();
-    let k = DMatrix::from_fn(free.len(), free.len(), |i, j| stiffness[(free[i], free[j])]);
-    let f = DVector::from_fn(free.len(), |i, _| force[free[i]]);
-    let u = k.cholesky().ok_or("the supported spring is not held: its stiffness is singular")?.solve(&f);
-    let mut full = DVector::zeros(n);
-    for (i, &d) in free.iter().enumerate() {
-        full[d] = u[i];
-    }
-    Ok(full)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DVector;
 
     fn steel_strip() -> StripSection {
         StripSection { youngs_modulus: 2e11, poisson_ratio: 0.3, density: 7800.0, thickness: 5e-4, width: 1.6e-2 }

@@ -1,4 +1,4 @@
-//! Modal reduction of the free–free rotor.
+//! Modal reduction of a linear structure: the free–free rotor, the sleeve.
 //!
 //! The rotor is written in mass-normalised modal coordinates η, `X = Φ η`,
 //! with `Φᵀ M Φ = I` and `Φᵀ K Φ = Λ = diag(ω_j²)`. Keeping every mode is the
@@ -52,7 +52,7 @@ impl ModalBasis {
         loaded_dofs: &[usize],
     ) -> Self {
         let n = mass.nrows();
-        let chol = mass.clone().cholesky().expect("rotor mass matrix must be positive definite");
+        let chol = mass.clone().cholesky().expect("the mass matrix must be positive definite");
         let l = chol.l();
         let l_inv = l.clone().try_inverse().expect("Cholesky factor is invertible");
         let a = &l_inv * stiffness * l_inv.transpose();
