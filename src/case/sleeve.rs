@@ -62,10 +62,16 @@ pub(super) fn build_sleeve(
     let mesh = RingMesh::new(bore, outer, n_r, n_c).map_err(|e| CaseError::invalid(f("mesh"), e))?;
     let mount = match &s.support {
         SleeveSupportSpec::Fixed(_) => SleeveMount::Fixed,
-        SleeveSupportSpec::Springs(sp) => SleeveMount::Springs {
-            stiffness: positive(&f("support.stiffness_n_per_m"), sp.stiffness_n_per_m)?,
-            damping: non_negative(&f("support.damping_ns_per_m"), sp.damping_ns_per_m)?,
-        },
+        SleeveSupportSpec::Springs(sp) => {
+            if sp.springs == 0 {
+                return Err(CaseError::invalid(f("support.springs"), "must be a positive integer, got 0"));
+            }
+            let share = sp.springs as f64 / n_c as f64;
+            SleeveMount::Springs {
+                stiffness: positive(&f("support.stiffness_n_per_m"), sp.stiffness_n_per_m)? * share,
+                damping: non_negative(&f("support.damping_ns_per_m"), sp.damping_ns_per_m)? * share,
+            }
+        }
     };
     let damping = rayleigh(&f("damping"), &s.damping)?;
     let reduction = match s.reduction {
@@ -81,12 +87,12 @@ pub(super) fn build_sleeve(
     } else {
         None
     };
-    let friction_spec = s.friction.clone().unwrap_or(FrictionSpec {
-        mu_static: None,
-        mu_dynamic: mat.mu_dynamic,
-        epsilon_f_s_per_m: 1e4,
-        delta_f_s_per_m: 1.0,
-    });
+    let friction_spec = FrictionSpec {
+        mu_static: s.friction.mu_static,
+        mu_dynamic: s.friction.mu_dynamic.unwrap_or(mat.mu_dynamic),
+        epsilon_f_s_per_m: s.friction.epsilon_f_s_per_m.unwrap_or(1e4),
+        delta_f_s_per_m: s.friction.delta_f_s_per_m.unwrap_or(1.0),
+    };
     let factor = in_range(&f("penalty_factor"), s.penalty_factor, 1e-2, 1e8)?;
     let contact = NodeContact {
         penalty: factor * structure.largest_stiffness,

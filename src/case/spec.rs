@@ -399,8 +399,9 @@ pub struct SleeveSpec {
     /// Elements through the wall and round the ring; default 2 × 24 (section 6.4).
     #[serde(default)]
     pub mesh: SleeveMeshSpec,
-    /// Friction at the bore; default the material's unlubricated μ_d (Table 14), ε_f 1e4 s/m.
-    pub friction: Option<FrictionSpec>,
+    /// Friction at the bore (eq. 109); μ_d defaults to the material's unlubricated one (Table 14).
+    #[serde(default)]
+    pub friction: SleeveFrictionSpec,
     /// The sleeve's outer surface: on springs (Table 14) or fixed.
     pub support: SleeveSupportSpec,
     /// Proportional damping, eqs. (86)–(87); default ζ 0.01 (Table 13) at 1 and 20 kHz.
@@ -432,6 +433,20 @@ fn default_penalty_factor() -> f64 {
 }
 fn default_sleeve_damping() -> DampingSpec {
     DampingSpec { zeta: Some(0.01), frequencies_hz: Some([1000.0, 20000.0]), alpha_m_per_s: None, alpha_k_s: None }
+}
+
+/// Stribeck friction at the bore, eq. (109): as [`FrictionSpec`], with μ_d
+/// taken from the material unless given, so `--set bearing.material=steel`
+/// changes the friction with the material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SleeveFrictionSpec {
+    pub mu_static: Option<f64>,
+    pub mu_dynamic: Option<f64>,
+    /// ε_f, s/m; default 1e4 (Fig. 8).
+    pub epsilon_f_s_per_m: Option<f64>,
+    /// δ_f, s/m; default 1.
+    pub delta_f_s_per_m: Option<f64>,
 }
 
 /// The sleeve's mesh, Tables 11 and 13.
@@ -474,6 +489,16 @@ pub struct SleeveSpringsSpec {
     /// Damping of each spring, N·s/m (Table 14: 278).
     #[serde(default)]
     pub damping_ns_per_m: f64,
+    /// How many such springs hold the sleeve, in y and in z each; default 24,
+    /// one per outer node of the text's 24-element mesh (section 6.4). Their
+    /// total is spread evenly over the outer nodes of whatever mesh the case
+    /// uses, so the mount does not stiffen as the mesh is refined.
+    #[serde(default = "default_sleeve_springs")]
+    pub springs: usize,
+}
+
+fn default_sleeve_springs() -> usize {
+    24
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
