@@ -4,6 +4,7 @@
 //! and the load of a thermal expansion (eq. 105).
 
 use nalgebra::{DMatrix, DVector};
+use nalgebra_sparse::{CooMatrix, CscMatrix};
 
 use super::conduction::Conduction;
 use super::mesh::RingMesh;
@@ -32,6 +33,34 @@ impl SleeveMatrices {
             }
         }
         Self { stiffness, mass }
+    }
+
+    /// The stiffness over the dofs not `fixed` as a sparse matrix, for meshes
+    /// too fine for a dense one, and each dof's row in it (`None`: fixed).
+    pub fn sparse_stiffness(mesh: &RingMesh, material: &PlaneStrain, fixed: &[bool]) -> (CscMatrix<f64>, Vec<Option<usize>>) {
+        let mut next = 0;
+        let index: Vec<Option<usize>> = fixed
+            .iter()
+            .map(|&f| {
+                (!f).then(|| {
+                    next += 1;
+                    next - 1
+                })
+            })
+            .collect();
+        let mut coo = CooMatrix::new(next, next);
+        for e in &mesh.elements {
+            let ke = material.element_stiffness(&e.map(|k| mesh.nodes[k]));
+            let dof = |l: usize| index[2 * e[l / 2] + l % 2];
+            for r in 0..8 {
+                for c in 0..8 {
+                    if let (Some(i), Some(j)) = (dof(r), dof(c)) {
+                        coo.push(i, j, ke[r][c]);
+                    }
+                }
+            }
+        }
+        (CscMatrix::from(&coo), index)
     }
 
     /// Nodal forces of the thermal expansion α ΔT, ΔT per node (eq. 105).
@@ -166,6 +195,45 @@ mod tests {
         eprintln!("Lamé: max error of the mean radial displacement 4 × 32: {coarse:.3e}, 10 × 96: {fine:.3e}");
         assert!(fine < 0.01, "Lamé error {fine} on 10 × 96");
         assert!(fine < 0.5 * coarse, "refining the mesh must reduce the error: {coarse} → {fine}");
+    }
+
+    /// Table 11's sleeve (bore 80, outside 150 mm, bronze, 10 × 50), outside
+    /// held, pushed horizontally at node 1 (Fig. 66). A force at one node of
+    /// a plane model has a logarithmically unbounded displacement under it, so
+    /// the force is spread as a uniform traction over the two element edges
+    /// beside node 1 (±7.2°) on every mesh. The text's mesh is within 3 % of a
+    /// 16× finer one (its SolidWorks check: 3 %; measured 1.2 %, and 1.3 %
+    /// against 40 × 800), and the error falls as the mesh is refined.
+    #[test]
+    fn a_load_at_node_1_of_the_table_11_sleeve_matches_a_fine_mesh() {
+        use nalgebra_sparse::factorization::CscCholesky;
+        let bronze = PlaneStrain { e: 110e9, nu: 0.33, density: 8300.0, width: 0.022 };
+        let force = 1e4;
+        let push = |n_r: usize, n_c: usize| -> f64 {
+            let m = RingMesh::new(0.04, 0.075, n_r, n_c).unwrap();
+            let mut fixed = vec![false; 2 * m.n_nodes()];
+            for k in m.outer_nodes() {
+                fixed[2 * k] = true;
+                fixed[2 * k + 1] = true;
+            }
+            let (k, index) = SleeveMatrices::sparse_stiffness(&m, &bronze, &fixed);
+            let mut f = DMatrix::zeros(k.nrows(), 1);
+            let edges = n_c / 50; // edges per 7.2°
+            let per_edge = force / (2 * edges) as f64;
+            for e in 0..2 * edges {
+                let j = (n_c + e - edges) % n_c;
+                for node in [m.node(0, j), m.node(0, j + 1)] {
+                    f[(index[2 * node].unwrap(), 0)] += 0.5 * per_edge;
+                }
+            }
+            let u = CscCholesky::factor(&k).unwrap().solve(&f);
+            u[(index[2 * m.node(0, 0)].unwrap(), 0)]
+        };
+        let (text, finer, finest) = (push(10, 50), push(20, 100), push(40, 200));
+        eprintln!("node 1: 10 × 50 {text:.4e} m, 20 × 100 {finer:.4e} m, 40 × 200 {finest:.4e} m");
+        let (e_text, e_finer) = ((text / finest - 1.0).abs(), (finer / finest - 1.0).abs());
+        assert!(e_text < 0.03, "10 × 50 is {:.2} % off", 100.0 * e_text);
+        assert!(e_finer < e_text);
     }
 
     /// A free, uniform heating expands the plane-strain ring by (1+ν) α ΔT r (eqs. 101–105).
