@@ -7,7 +7,7 @@
 //! temperature rises of the nodes not held at ambient when heat is modelled.
 //! The sleeve does not turn: the whole slip is the rotor's.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 use crate::model::component::{Component, ContactReport, PortLoad, RotorPort};
 
@@ -30,10 +30,10 @@ pub struct SleeveBearing {
     pub gravity: f64,
     /// Unit outward normals (cos θ_j, sin θ_j) of the bore nodes.
     normals: Vec<[f64; 2]>,
-    /// The sleeve's weight as nodal forces and as a modal load.
-    weight_nodal: DVector<f64>,
+    /// The sleeve's weight as a modal load.
     weight: DVector<f64>,
-    /// Quasi-static displacement of each bore node under the weight (the residual modes'), m.
+    /// Quasi-static displacement under the weight (the residual modes'), every dof and each bore node's, m.
+    weight_sag: DVector<f64>,
     weight_bore: Vec<[f64; 2]>,
 }
 
@@ -79,9 +79,9 @@ impl SleeveBearing {
             .collect();
         let weight_nodal = structure.weight(gravity);
         let weight = structure.modal_load(&weight_nodal);
-        let sag = &structure.residual * &weight_nodal;
-        let weight_bore = mesh.bore_nodes().iter().map(|&k| [sag[2 * k], sag[2 * k + 1]]).collect();
-        Self { name, node, contact, structure, heat, material, gravity, normals, weight_nodal, weight, weight_bore }
+        let weight_sag = &structure.residual * &weight_nodal;
+        let weight_bore = mesh.bore_nodes().iter().map(|&k| [weight_sag[2 * k], weight_sag[2 * k + 1]]).collect();
+        Self { name, node, contact, structure, heat, material, gravity, normals, weight, weight_sag, weight_bore }
     }
 
     fn n_modes(&self) -> usize {
@@ -165,32 +165,31 @@ impl SleeveBearing {
         out
     }
 
-    /// The contact forces on the bore as full nodal forces, N.
-    fn contact_load(&self, contacts: &Contacts) -> DVector<f64> {
-        let mut f = DVector::zeros(self.structure.recovery.nrows());
-        for (j, c) in &contacts.nodes {
-            let on = c.on_node(self.normals[*j]);
-            let (dy, dz) = (self.structure.bore_dofs[2 * j], self.structure.bore_dofs[2 * j + 1]);
-            f[dy] += on[0];
-            f[dz] += on[1];
-        }
-        f
-    }
-
     /// The sleeve's stress, temperature and displacement fields at the rotor
     /// position `port` and states `x`.
     pub fn fields(&self, port: &RotorPort, x: &[f64]) -> SleeveFields {
+        self.fields_with(&self.contacts(port, x), x)
+    }
+
+    /// The fields under known contacts: `u = R q + G_res (f_contact + f_weight + G ΔT)`,
+    /// the contact's share from the residual's columns at the few loaded dofs.
+    fn fields_with(&self, contacts: &Contacts, x: &[f64]) -> SleeveFields {
         let mesh = &self.structure.mesh;
+        let s = &self.structure;
         let m = self.n_modes();
         let rises = match &self.heat {
             Some(h) => h.nodal_rises(mesh.n_nodes(), &x[2 * m..]),
             None => vec![0.0; mesh.n_nodes()],
         };
-        let mut load = self.contact_load(&self.contacts(port, x)) + &self.weight_nodal;
+        let mut u = &s.recovery * DVectorView::from_slice(&x[..m], m) + &self.weight_sag;
         if let Some(h) = &self.heat {
-            load += &h.expansion_load * DVector::from_column_slice(&x[2 * m..]);
+            u.gemv(1.0, &h.expansion_give, &DVectorView::from_slice(&x[2 * m..], h.n_states()), 1.0);
         }
-        let u = &self.structure.recovery * DVector::from_column_slice(&x[..m]) + &self.structure.residual * load;
+        for (j, c) in &contacts.nodes {
+            let on = c.on_node(self.normals[*j]);
+            u.axpy(on[0], &s.residual.column(s.bore_dofs[2 * j]), 1.0);
+            u.axpy(on[1], &s.residual.column(s.bore_dofs[2 * j + 1]), 1.0);
+        }
         let alpha = self.heat.as_ref().map_or(0.0, |h| h.expansion);
         let von_mises = mesh
             .elements
@@ -198,7 +197,7 @@ impl SleeveBearing {
             .map(|e| {
                 let xe = e.map(|k| mesh.nodes[k]);
                 let ue: [f64; 8] = std::array::from_fn(|l| u[2 * e[l / 2] + l % 2]);
-                von_mises(&self.structure.elastic.centre_stress(&xe, &ue, alpha, &e.map(|k| rises[k])))
+                von_mises(&s.elastic.centre_stress(&xe, &ue, alpha, &e.map(|k| rises[k])))
             })
             .collect();
         let displacement = (0..mesh.n_nodes()).map(|k| [u[2 * k], u[2 * k + 1]]).collect();
@@ -248,18 +247,16 @@ impl Component for SleeveBearing {
         let (dq, drest) = dx.split_at_mut(m);
         let (dqd, drises) = drest.split_at_mut(m);
         dq.copy_from_slice(qd);
-        // q̈ = Rᵀ f − C_q q̇ − Λ q.
+        // q̈ = Rᵀ f − C_q q̇ − Λ q (+ the expansion's modal load), Ṫ = −C⁻¹(K + H) ΔT (+ heat in).
+        let mut acc = DVectorViewMut::from_slice(dqd, m);
+        acc.gemv(-1.0, &s.modal_damping, &DVectorView::from_slice(qd, m), 0.0);
         for k in 0..m {
-            let damping: f64 = (0..m).map(|l| s.modal_damping[(k, l)] * qd[l]).sum();
-            dqd[k] = self.weight[k] - damping - s.omega2[k] * q[k];
+            acc[k] += self.weight[k] - s.omega2[k] * q[k];
         }
         if let Some(h) = &self.heat {
-            for k in 0..m {
-                dqd[k] += (0..rises.len()).map(|i| h.modal_expansion[(k, i)] * rises[i]).sum::<f64>();
-            }
-            for (i, d) in drises.iter_mut().enumerate() {
-                *d = -(0..rises.len()).map(|l| h.decay[(i, l)] * rises[l]).sum::<f64>();
-            }
+            let t = DVectorView::from_slice(rises, rises.len());
+            acc.gemv(1.0, &h.modal_expansion, &t, 1.0);
+            DVectorViewMut::from_slice(drises, rises.len()).gemv(-1.0, &h.decay, &t, 0.0);
         }
         let mut load = PortLoad::default();
         for (j, f) in self.contacts(port, x).nodes {
@@ -313,7 +310,7 @@ impl Component for SleeveBearing {
                 r.slip_velocity = f.slip;
             }
         }
-        let fields = self.fields(port, x);
+        let fields = self.fields_with(&contacts, x);
         let n_bore = self.normals.len();
         let centre = self.structure.mesh.bore_nodes().iter().fold([0.0, 0.0], |c, &k| {
             let u = fields.displacement[k];

@@ -27,7 +27,9 @@ pub struct SleeveHeat {
     pub expansion_load: DMatrix<f64>,
     /// Its modal load, m × n_T.
     pub modal_expansion: DMatrix<f64>,
-    /// Its quasi-static displacement of the bore dofs (the residual modes'), 2n_c × n_T, m/K.
+    /// Its quasi-static displacement (the residual modes'), 2N × n_T, m/K.
+    pub expansion_give: DMatrix<f64>,
+    /// The same at the bore dofs, 2n_c × n_T.
     pub bore_expansion: DMatrix<f64>,
     /// Linear expansion, 1/K.
     pub expansion: f64,
@@ -49,9 +51,9 @@ impl SleeveHeat {
         });
         let expansion_load = Self::expansion_load(mesh, &structure.elastic, expansion, &nodes);
         let modal_expansion = structure.recovery.transpose() * &expansion_load;
-        let residual = &structure.residual * &expansion_load;
-        let bore_expansion = DMatrix::from_fn(structure.bore_dofs.len(), nodes.len(), |i, j| residual[(structure.bore_dofs[i], j)]);
-        Ok(Self { nodes, decay, inflow, expansion_load, modal_expansion, bore_expansion, expansion })
+        let expansion_give = &structure.residual * &expansion_load;
+        let bore_expansion = DMatrix::from_fn(structure.bore_dofs.len(), nodes.len(), |i, j| expansion_give[(structure.bore_dofs[i], j)]);
+        Ok(Self { nodes, decay, inflow, expansion_load, modal_expansion, expansion_give, bore_expansion, expansion })
     }
 
     /// The thermal load (eq. 105) is linear in ΔT: one column per kelvin at each state node.
