@@ -40,6 +40,8 @@ fn label(m: Metric) -> &'static str {
         Metric::BackwardWhirlDurationS => "BW [s]",
         Metric::MinWhirlFrequencyHz => "whirl [Hz]",
         Metric::MaxTemperatureRiseK => "dT [K]",
+        Metric::MaxExcursionM => "excursion [m]",
+        Metric::MaxVonMisesPa => "von Mises [Pa]",
     }
 }
 

@@ -430,6 +430,7 @@ impl<'a> Recorder<'a> {
             fatigue_life_drops_calibrated: bearings.iter().filter_map(|b| b.fatigue_life_drops_calibrated).reduce(f64::min),
             max_subsurface_shear_pa: bearings.iter().filter_map(|b| b.max_subsurface_shear_pa).reduce(f64::max),
             max_temperature_rise_k: bearings.iter().filter_map(|b| b.max_temperature_rise_k).reduce(f64::max),
+            max_excursion_m: fold(&|b| b.max_excursion_m, f64::NEG_INFINITY, f64::max),
             max_von_mises_pa: bearings.iter().filter_map(|b| b.max_von_mises_pa).reduce(f64::max),
             above_yield: bearings.iter().filter_map(|b| b.above_yield).reduce(|a, b| a || b),
             simulated_time_s: stats.t_end,

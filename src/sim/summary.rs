@@ -113,6 +113,9 @@ pub struct DropSummary {
     pub max_subsurface_shear_pa: Option<f64>,
     /// Largest temperature rise over the bearings, K.
     pub max_temperature_rise_k: Option<f64>,
+    /// The shaft's largest excursion beyond the clearance over the bearings, m.
+    #[serde(default)]
+    pub max_excursion_m: f64,
     /// Largest von Mises stress over the bearings' bodies, Pa.
     #[serde(default)]
     pub max_von_mises_pa: Option<f64>,

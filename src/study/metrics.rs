@@ -22,10 +22,14 @@ pub enum Metric {
     BackwardWhirlDurationS,
     MinWhirlFrequencyHz,
     MaxTemperatureRiseK,
+    /// The shaft's largest excursion beyond the clearance, m (the text's sleeve "penetration").
+    MaxExcursionM,
+    /// Largest von Mises stress in a bearing's body, Pa (sleeve ABs).
+    MaxVonMisesPa,
 }
 
 impl Metric {
-    pub const ALL: [Metric; 9] = [
+    pub const ALL: [Metric; 11] = [
         Metric::LifeDrops,
         Metric::LifeDropsCalibrated,
         Metric::WhirlMeanContactForceN,
@@ -35,6 +39,8 @@ impl Metric {
         Metric::BackwardWhirlDurationS,
         Metric::MinWhirlFrequencyHz,
         Metric::MaxTemperatureRiseK,
+        Metric::MaxExcursionM,
+        Metric::MaxVonMisesPa,
     ];
 
     /// Column name in the `runs` table.
@@ -49,6 +55,8 @@ impl Metric {
             Metric::BackwardWhirlDurationS => "backward_whirl_duration_s",
             Metric::MinWhirlFrequencyHz => "min_whirl_frequency_hz",
             Metric::MaxTemperatureRiseK => "max_temperature_rise_k",
+            Metric::MaxExcursionM => "max_excursion_m",
+            Metric::MaxVonMisesPa => "max_von_mises_pa",
         }
     }
 
@@ -61,6 +69,8 @@ impl Metric {
             "penetration" => "max_penetration_m",
             "backward_whirl_duration" => "backward_whirl_duration_s",
             "temperature_rise" => "max_temperature_rise_k",
+            "excursion" => "max_excursion_m",
+            "von_mises" | "stress" => "max_von_mises_pa",
             other => other,
         };
         Metric::ALL.into_iter().find(|m| m.column() == alias)
@@ -78,6 +88,8 @@ impl Metric {
             Metric::MaxPenetrationM => Some(s.max_penetration_m),
             Metric::BackwardWhirlDurationS => Some(s.backward_whirl_duration_s),
             Metric::MinWhirlFrequencyHz => Some(s.min_whirl_frequency_hz),
+            Metric::MaxExcursionM => Some(s.max_excursion_m),
+            Metric::MaxVonMisesPa => s.max_von_mises_pa,
         }
     }
 

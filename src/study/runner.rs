@@ -98,14 +98,16 @@ impl LoadedStudy {
         use crate::model::bearing::AuxBearing;
         use super::metrics::Metric;
         let balls: Vec<_> = case.model.bearings.iter().filter_map(|b| if let AuxBearing::Ball(x) = b { Some(x) } else { None }).collect();
+        let sleeves: Vec<_> = case.model.bearings.iter().filter_map(|b| if let AuxBearing::Sleeve(x) = b { Some(x) } else { None }).collect();
         let goals = self.spec.objective.iter().enumerate().map(|(i, o)| (format!("objective[{i}].metric"), &o.metric));
         let limits = self.spec.constraint.iter().enumerate().map(|(i, c)| (format!("constraint[{i}].metric"), &c.metric));
         for (field, name) in goals.chain(limits) {
             let why = match Metric::parse(name) {
                 Some(Metric::LifeDrops) if balls.is_empty() => "is computed only by ball-by-ball ABs (type = \"ball\"); the case's bearings are ring ABs",
-                Some(Metric::MaxTemperatureRiseK) if !balls.iter().any(|b| b.thermal.is_some()) => {
-                    "is computed only by ball-by-ball ABs with their thermal network on (type = \"ball\", thermal.enabled = true)"
+                Some(Metric::MaxTemperatureRiseK) if !balls.iter().any(|b| b.thermal.is_some()) && !sleeves.iter().any(|s| s.heat.is_some()) => {
+                    "is computed only by ball-by-ball or sleeve ABs with their thermal model on (type = \"ball\" or \"sleeve\", thermal.enabled = true)"
                 }
+                Some(Metric::MaxVonMisesPa) if sleeves.is_empty() => "is computed only by sleeve ABs (type = \"sleeve\")",
                 Some(Metric::LifeDropsCalibrated) if !balls.iter().any(|b| b.fatigue.calibrated_coefficient_pa.is_some()) => {
                     "needs a ball-by-ball AB with fatigue.calibrated_sn_coefficient_pa set"
                 }

@@ -460,6 +460,7 @@ impl Store {
                          race_spin_up_time_s = ?, final_rotor_speed_rpm = ?, simulated_time_s = ?, steps = ?, \
                          rhs_evaluations = ?, wall_time_s = ?, summary_json = ?, \
                          life_drops_calibrated = ?, whirl_mean_contact_force_n = ?, \
+                         max_excursion_m = ?, max_von_mises_pa = ?, \
                          finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?",
                     )
                     .bind(status)
@@ -481,6 +482,8 @@ impl Store {
                     .bind(summary_json)
                     .bind(m(Metric::LifeDropsCalibrated))
                     .bind(m(Metric::WhirlMeanContactForceN))
+                    .bind(m(Metric::MaxExcursionM))
+                    .bind(m(Metric::MaxVonMisesPa))
                     .bind(id)
                     .execute(&mut *tx)
                     .await
