@@ -187,3 +187,28 @@ fn a_sleeve_drop_writes_its_field_plots() {
     let fields = s.fields(&peak.port, &peak.states);
     assert_eq!(fields.von_mises.len(), 48);
 }
+
+/// Bad sleeve input names the field, the value and what is allowed; a
+/// material swap brings its own friction and yield strength.
+#[test]
+fn bad_sleeve_input_names_the_field_and_a_material_swap_takes_its_friction() {
+    let err = |sets: &[&str]| {
+        let overrides: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
+        load(Path::new("studies/cases/sleeve-bronze-mu030.toml"), &overrides).unwrap_err().to_string()
+    };
+    let cases = [
+        ("bearing.material=brass", "'left'.material: unknown material `brass`, expected one of bronze, steel, aluminium"),
+        ("bearing.mesh.circumferential=4", "'left'.mesh.circumferential: must be an integer in [8, 400], got 4"),
+        ("bearing.bore_mm=81", "'left'.bore_mm: must equal the shaft diameter at node 0 (79.400 mm) plus twice clearance_mm"),
+        ("bearing.outer_diameter_mm=70", "'left'.outer_diameter_mm: must exceed the bore (80.000 mm), got 70"),
+        ("bearing.support.springs=0", "'left'.support.springs: must be a positive integer, got 0"),
+        ("bearing.penalty_factor=0", "'left'.penalty_factor"),
+    ];
+    for (set, expected) in cases {
+        let e = err(&[set]);
+        assert!(e.contains(expected), "{set}: {e}");
+    }
+    let c = case("sleeve-bronze-mu030", &["bearing.material=steel"]);
+    let AuxBearing::Sleeve(s) = &c.model.bearings[0] else { panic!("sleeve case") };
+    assert_eq!((s.contact.friction.mu_dynamic, s.material.yield_strength, s.material.e), (0.5, 206e6, 189.6e9));
+}
