@@ -30,11 +30,30 @@ pub struct SleeveBearing {
     pub gravity: f64,
     /// Unit outward normals (cos θ_j, sin θ_j) of the bore nodes.
     normals: Vec<[f64; 2]>,
-    /// The sleeve's weight as a modal load.
+    /// The sleeve's mass, kg, and its weight as a modal load.
+    mass: f64,
     weight: DVector<f64>,
     /// Quasi-static displacement under the weight (the residual modes'), every dof and each bore node's, m.
     weight_sag: DVector<f64>,
     weight_bore: Vec<[f64; 2]>,
+}
+
+/// A bore node the rotor reaches before the contact forces' own give.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    node: usize,
+    /// Penetration δ⁰, m.
+    depth: f64,
+    slip: f64,
+    /// Friction coefficient at that slip (eq. 109).
+    mu: f64,
+}
+
+/// The candidates at one instant, and the deepest penetration of any node reached.
+#[derive(Debug, Clone, Default)]
+struct Candidates {
+    nodes: Vec<Candidate>,
+    deepest: f64,
 }
 
 /// The bore nodes in contact at one instant.
@@ -77,11 +96,12 @@ impl SleeveBearing {
                 [p[0] / r, p[1] / r]
             })
             .collect();
+        let mass = -structure.weight(1.0).iter().skip(1).step_by(2).sum::<f64>();
         let weight_nodal = structure.weight(gravity);
         let weight = structure.modal_load(&weight_nodal);
         let weight_sag = &structure.residual * &weight_nodal;
         let weight_bore = mesh.bore_nodes().iter().map(|&k| [weight_sag[2 * k], weight_sag[2 * k + 1]]).collect();
-        Self { name, node, contact, structure, heat, material, gravity, normals, weight, weight_sag, weight_bore }
+        Self { name, node, contact, structure, heat, material, gravity, normals, mass, weight, weight_sag, weight_bore }
     }
 
     fn n_modes(&self) -> usize {
@@ -109,60 +129,65 @@ impl SleeveBearing {
         u
     }
 
-    /// The contact forces of eqs. (107)–(111) at the bore nodes the rotor
-    /// reaches. The nodes' quasi-static give couples them:
-    /// `δ_a = δ⁰_a − Σ_b n_aᵀ W_ab (n_b + μ_b t_b) F_b` with `F = K_p δ`, a
-    /// small linear system over the nodes in contact, solved with the nodes
-    /// that would pull dropped until every force pushes.
-    fn contacts(&self, port: &RotorPort, x: &[f64]) -> Contacts {
+    /// The bore nodes the rotor reaches, before the contact forces' own give:
+    /// each one's penetration δ⁰ (eq. 111), slip and friction coefficient.
+    fn candidates(&self, port: &RotorPort, x: &[f64]) -> Candidates {
         let m = self.n_modes();
         let (q, qd, rises) = (&x[..m], &x[m..2 * m], &x[2 * m..]);
         let reach = port.position[0].hypot(port.position[1]);
-        let mut out = Contacts { nodes: Vec::new(), deepest: f64::NEG_INFINITY };
+        let mut out = Candidates { nodes: Vec::new(), deepest: f64::NEG_INFINITY };
         for (j, &n) in self.normals.iter().enumerate() {
             // The far side of the bore cannot be reached: skip it without the modal sums.
             let toward = port.position[0] * n[0] + port.position[1] * n[1];
             if toward < 0.5 * reach.min(self.contact.clearance) {
                 continue;
             }
-            let d = self.contact.penetration(port, n, self.bore_position(j, q, rises));
-            out.deepest = out.deepest.max(d);
-            if d > 0.0 {
+            let depth = self.contact.penetration(port, n, self.bore_position(j, q, rises));
+            out.deepest = out.deepest.max(depth);
+            if depth > 0.0 {
                 let slip = self.contact.slip(port, n, self.structure.bore_displacement(j, qd));
-                let mu = self.contact.friction.coefficient(slip);
-                out.nodes.push((j, NodeForce { penetration: d, normal: 0.0, friction: mu, slip }));
+                out.nodes.push(Candidate { node: j, depth, slip, mu: self.contact.friction.coefficient(slip) });
             }
         }
-        while !out.nodes.is_empty() {
-            let k = out.nodes.len();
-            let w = &self.structure.bore_residual;
+        out
+    }
+
+    /// The contact forces of eqs. (107)–(111) at the bore nodes the rotor
+    /// reaches. The nodes' quasi-static give couples them:
+    /// `δ_a = δ⁰_a − Σ_b n_aᵀ W_ab (n_b + μ_b t_b) F_b` with `F = K_p δ`, a
+    /// small linear system over the nodes in contact, solved with the nodes
+    /// that would pull dropped until every force pushes.
+    fn contacts(&self, port: &RotorPort, x: &[f64]) -> Contacts {
+        let Candidates { nodes: mut active, deepest } = self.candidates(port, x);
+        let w = &self.structure.bore_residual;
+        while !active.is_empty() {
+            let k = active.len();
             let a = DMatrix::from_fn(k, k, |r, c| {
-                let (ja, jb) = (out.nodes[r].0, out.nodes[c].0);
-                let (na, nb, mu) = (self.normals[ja], self.normals[jb], out.nodes[c].1.friction);
+                let (ja, jb) = (active[r].node, active[c].node);
+                let (na, nb, mu) = (self.normals[ja], self.normals[jb], active[c].mu);
                 let dir = [nb[0] - mu * nb[1], nb[1] + mu * nb[0]];
                 let block = |p: usize, s: usize| w[(2 * ja + p, 2 * jb + s)];
                 let give = [block(0, 0) * dir[0] + block(0, 1) * dir[1], block(1, 0) * dir[0] + block(1, 1) * dir[1]];
                 let own = if r == c { 1.0 / self.contact.penalty } else { 0.0 };
                 own + na[0] * give[0] + na[1] * give[1]
             });
-            let rhs = DVector::from_iterator(k, out.nodes.iter().map(|(_, f)| f.penetration));
+            let rhs = DVector::from_iterator(k, active.iter().map(|c| c.depth));
             let Some(forces) = a.lu().solve(&rhs) else { break };
             if forces.iter().all(|&f| f >= 0.0) {
-                for (i, (_, f)) in out.nodes.iter_mut().enumerate() {
-                    let mu = f.friction;
-                    f.normal = forces[i];
-                    f.penetration = forces[i] / self.contact.penalty;
-                    f.friction = mu * forces[i];
-                }
-                break;
+                let nodes = active
+                    .iter()
+                    .zip(forces.iter())
+                    .map(|(c, &f)| (c.node, NodeForce { penetration: f / self.contact.penalty, normal: f, friction: c.mu * f, slip: c.slip }))
+                    .collect();
+                return Contacts { nodes, deepest };
             }
             let mut i = 0;
-            out.nodes.retain(|_| {
+            active.retain(|_| {
                 i += 1;
                 forces[i - 1] >= 0.0
             });
         }
-        out
+        Contacts { nodes: Vec::new(), deepest }
     }
 
     /// The sleeve's stress, temperature and displacement fields at the rotor
@@ -231,7 +256,7 @@ impl Component for SleeveBearing {
         let m = self.n_modes();
         // A mass-normalised coordinate of size c√(m_sleeve) moves the bore by ~c;
         // the sleeve's deformations are a fraction of it.
-        let mass = -self.structure.weight(1.0).iter().skip(1).step_by(2).sum::<f64>();
+        let mass = self.mass;
         let size = 1e-2 * self.contact.clearance * mass.sqrt();
         let highest = self.structure.omega2.max().sqrt();
         scale[..m].fill(size);
@@ -279,7 +304,7 @@ impl Component for SleeveBearing {
     }
 
     fn gap(&self, port: &RotorPort, x: &[f64]) -> f64 {
-        let deepest = self.contacts(port, x).deepest;
+        let deepest = self.candidates(port, x).deepest;
         if deepest.is_finite() { -deepest } else { self.contact.clearance - port.position[0].hypot(port.position[1]) }
     }
 
