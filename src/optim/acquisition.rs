@@ -128,7 +128,7 @@ mod tests {
         // A constraint measured in tiny units (1e-12): at a training point that is
         // clearly infeasible, the probability of feasibility must be ~0 whatever the
         // units. An absolute floor of 1e-9 would swamp the 1e-12 values and give ~½.
-        let hyper = super::super::gp::Hyperparameters { length_scales: vec![0.2], signal_variance: 1.0, noise_variance: 1e-10 };
+        let hyper = super::super::gp::Hyperparameters { length_scales: vec![0.2], signal_variance: 1.0, noise_variance: 1e-10, category_correlation: None };
         let x: Vec<Vec<f64>> = (0..6).map(|i| vec![i as f64 / 5.0]).collect();
         let g = |unit: f64| -> Vec<f64> { (0..6).map(|i| unit * (i as f64 - 1.5)).collect() };
         let objective = GaussianProcess::new(x.clone(), &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0], hyper.clone()).unwrap();

@@ -124,7 +124,7 @@ impl GaussianProcess {
     }
 
     fn with_standardisation(x: Vec<Vec<f64>>, y: &[f64], hyper: Hyperparameters, y_mean: f64, y_scale: f64) -> Result<Self, GpError> {
-        check(&x, y, hyper.length_scales.len())?;
+        check(&x, y, hyper.length_scales.len() + usize::from(hyper.category_correlation.is_some()))?;
         let ys = DVector::from_iterator(y.len(), y.iter().map(|v| (v - y_mean) / y_scale));
         let l = factor(&x, &hyper)?;
         let alpha = solve_cholesky(&l, &ys);
@@ -143,19 +143,40 @@ impl GaussianProcess {
         warm: Option<&Hyperparameters>,
         rng: &mut ChaCha8Rng,
     ) -> Result<Self, GpError> {
-        let d = x.first().map_or(0, Vec::len);
-        check(&x, y, d)?;
+        Self::fit_mixed(x, y, false, options, warm, rng)
+    }
+
+    /// [`Self::fit`] where, if `categorical`, each point's last coordinate is
+    /// its choice of a categorical variable (the exchangeable kernel of
+    /// [`super::kernel`], with θ fitted too).
+    pub fn fit_mixed(
+        x: Vec<Vec<f64>>,
+        y: &[f64],
+        categorical: bool,
+        options: FitOptions,
+        warm: Option<&Hyperparameters>,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Self, GpError> {
+        let width = x.first().map_or(0, Vec::len);
+        check(&x, y, width)?;
+        let d = width - usize::from(categorical && width > 0);
         let (mean, scale) = standardisation(y)?;
         let ys: Vec<f64> = y.iter().map(|v| (v - mean) / scale).collect();
-        let objective = NegLnLikelihood::new(&x, &ys);
+        let objective = NegLnLikelihood::new(&x, &ys, d, categorical);
+        let n_hyper = d + 2 + usize::from(categorical);
         let mut starts: Vec<Vec<f64>> = Vec::new();
         starts.push(match warm {
-            Some(h) if h.length_scales.len() == d => to_unconstrained(h),
-            _ => to_unconstrained(&Hyperparameters { length_scales: vec![0.3; d], signal_variance: 1.0, noise_variance: 1e-4 }),
+            Some(h) if h.length_scales.len() == d && h.category_correlation.is_some() == categorical => to_unconstrained(h),
+            _ => to_unconstrained(&Hyperparameters {
+                length_scales: vec![0.3; d],
+                signal_variance: 1.0,
+                noise_variance: 1e-4,
+                category_correlation: categorical.then_some(0.5),
+            }),
         });
         let restarts = if warm.is_some() { options.warm_restarts } else { options.restarts };
         for _ in 0..restarts {
-            starts.push((0..d + 2).map(|_| rng.gen_range(-2.5..2.5)).collect());
+            starts.push((0..n_hyper).map(|_| rng.gen_range(-2.5..2.5)).collect());
         }
         let mut best: Option<(f64, Vec<f64>)> = None;
         for u0 in starts {
@@ -165,7 +186,7 @@ impl GaussianProcess {
             }
         }
         let hyper = match best {
-            Some((_, u)) => from_unconstrained(&u),
+            Some((_, u)) => from_unconstrained(&u, d),
             None => return Err(GpError::NotPositiveDefinite),
         };
         Self::with_standardisation(x, y, hyper, mean, scale)
@@ -179,6 +200,11 @@ impl GaussianProcess {
         let mut ys = self.y.clone();
         ys.extend_from_slice(y);
         Self::with_standardisation(xs, &ys, self.hyper.clone(), self.y_mean, self.y_scale)
+    }
+
+    /// The same hyperparameters and output scaling conditioned on other data.
+    pub fn conditioned(&self, x: Vec<Vec<f64>>, y: &[f64]) -> Result<Self, GpError> {
+        Self::with_standardisation(x, y, self.hyper.clone(), self.y_mean, self.y_scale)
     }
 
     /// Predictive mean and latent variance at `x`.
@@ -289,28 +315,40 @@ fn unbounded(v: f64, (lo, hi): (f64, f64)) -> f64 {
     (s / (1.0 - s)).ln()
 }
 
+/// θ, the exchangeable correlation of distinct choices, lies in (0, 0.999):
+/// distinct choices may be unrelated but never identical.
+const CATEGORY: (f64, f64) = (0.0, 0.999);
+
 fn bounds(i: usize, d: usize) -> (f64, f64) {
     if i < d {
         LN_LENGTH
     } else if i == d {
         LN_SIGNAL
-    } else {
+    } else if i == d + 1 {
         LN_NOISE
+    } else {
+        CATEGORY
     }
 }
 
-fn from_unconstrained(u: &[f64]) -> Hyperparameters {
-    let d = u.len() - 2;
-    let v: Vec<f64> = u.iter().enumerate().map(|(i, &ui)| bounded(ui, bounds(i, d)).0.exp()).collect();
-    Hyperparameters { length_scales: v[..d].to_vec(), signal_variance: v[d], noise_variance: v[d + 1] }
+/// The hyperparameters of unconstrained `u` with `d` length scales (and θ last if `u` has d + 3 entries).
+fn from_unconstrained(u: &[f64], d: usize) -> Hyperparameters {
+    let v: Vec<f64> = u.iter().enumerate().map(|(i, &ui)| bounded(ui, bounds(i, d)).0).collect();
+    Hyperparameters {
+        length_scales: v[..d].iter().map(|l| l.exp()).collect(),
+        signal_variance: v[d].exp(),
+        noise_variance: v[d + 1].exp(),
+        category_correlation: v.get(d + 2).copied(),
+    }
 }
 
 fn to_unconstrained(h: &Hyperparameters) -> Vec<f64> {
     let d = h.length_scales.len();
-    let mut v: Vec<f64> = h.length_scales.clone();
-    v.push(h.signal_variance);
-    v.push(h.noise_variance);
-    v.iter().enumerate().map(|(i, x)| unbounded(x.ln(), bounds(i, d))).collect()
+    let mut v: Vec<f64> = h.length_scales.iter().map(|l| l.ln()).collect();
+    v.push(h.signal_variance.ln());
+    v.push(h.noise_variance.ln());
+    v.extend(h.category_correlation);
+    v.iter().enumerate().map(|(i, x)| unbounded(*x, bounds(i, d))).collect()
 }
 
 /// −ln p(y | θ(u)) and its gradient, evaluated together and cached: L-BFGS
@@ -318,18 +356,22 @@ fn to_unconstrained(h: &Hyperparameters) -> Vec<f64> {
 struct NegLnLikelihood<'a> {
     x: &'a [Vec<f64>],
     y: DVector<f64>,
+    /// Continuous dimensions (length scales).
+    d: usize,
+    /// Whether coordinate `d` is a choice (θ is then the last hyperparameter).
+    categorical: bool,
     /// (x_a,j − x_b,j)² per dimension j, row-major n×n.
     sq_diff: Vec<Vec<f64>>,
     cache: RefCell<Option<(Vec<f64>, f64, Vec<f64>)>>,
 }
 
 impl<'a> NegLnLikelihood<'a> {
-    fn new(x: &'a [Vec<f64>], y: &[f64]) -> Self {
-        let (n, d) = (x.len(), x.first().map_or(0, Vec::len));
+    fn new(x: &'a [Vec<f64>], y: &[f64], d: usize, categorical: bool) -> Self {
+        let n = x.len();
         let sq_diff = (0..d)
             .map(|j| (0..n * n).map(|ab| (x[ab / n][j] - x[ab % n][j]).powi(2)).collect())
             .collect();
-        Self { x, y: DVector::from_column_slice(y), sq_diff, cache: RefCell::new(None) }
+        Self { x, y: DVector::from_column_slice(y), d, categorical, sq_diff, cache: RefCell::new(None) }
     }
 
     /// Cost and gradient at u; +∞ where K cannot be factored.
@@ -345,10 +387,12 @@ impl<'a> NegLnLikelihood<'a> {
     }
 
     fn compute(&self, u: &[f64]) -> (f64, Vec<f64>) {
-        let (n, d) = (self.x.len(), u.len() - 2);
-        let h = from_unconstrained(u);
+        let (n, d) = (self.x.len(), self.d);
+        let h = from_unconstrained(u, d);
+        let theta = h.category_correlation.unwrap_or(1.0);
         let inv_l2: Vec<f64> = h.length_scales.iter().map(|l| 1.0 / (l * l)).collect();
-        // ρ(r) and the length-scale factor of every pair a > b, computed once for K and ∂K.
+        // ρ(r), the length-scale factor and whether the choices differ, for every
+        // pair a > b, computed once for K and ∂K.
         let mut pairs = Vec::with_capacity(n * (n - 1) / 2);
         let mut k = DMatrix::zeros(n, n);
         for a in 0..n {
@@ -356,9 +400,11 @@ impl<'a> NegLnLikelihood<'a> {
             for b in 0..a {
                 let r = (0..d).map(|j| self.sq_diff[j][a * n + b] * inv_l2[j]).sum::<f64>().sqrt();
                 let (rho, factor) = Hyperparameters::correlation_and_factor(r);
-                k[(a, b)] = h.signal_variance * rho;
-                k[(b, a)] = h.signal_variance * rho;
-                pairs.push((rho, factor));
+                let distinct = self.categorical && self.x[a][d] != self.x[b][d];
+                let c = if distinct { theta } else { 1.0 };
+                k[(a, b)] = h.signal_variance * c * rho;
+                k[(b, a)] = h.signal_variance * c * rho;
+                pairs.push((rho, factor, distinct));
             }
         }
         let Some(l) = cholesky_with_jitter(k) else { return (f64::INFINITY, vec![0.0; u.len()]) };
@@ -367,7 +413,7 @@ impl<'a> NegLnLikelihood<'a> {
         let cost = 0.5 * self.y.dot(&alpha) + 0.5 * ln_det + 0.5 * n as f64 * (2.0 * std::f64::consts::PI).ln();
         // W = α αᵀ − K⁻¹; the gradient is ½ Σ_ab W_ab ∂K_ab/∂θ, summed over a > b twice.
         let k_inv = inverse_from_cholesky(&l);
-        let mut g_theta = vec![0.0; d + 2];
+        let mut g_theta = vec![0.0; u.len()];
         let mut p = 0;
         for a in 0..n {
             let w = alpha[a] * alpha[a] - k_inv[(a, a)];
@@ -375,17 +421,21 @@ impl<'a> NegLnLikelihood<'a> {
             g_theta[d + 1] += w * h.noise_variance;
             for b in 0..a {
                 let w = 2.0 * (alpha[a] * alpha[b] - k_inv[(a, b)]);
-                let (rho, factor) = pairs[p];
+                let (rho, factor, distinct) = pairs[p];
                 p += 1;
-                g_theta[d] += w * h.signal_variance * rho;
-                let f = w * h.signal_variance * factor;
+                let c = if distinct { theta } else { 1.0 };
+                g_theta[d] += w * h.signal_variance * c * rho;
+                if distinct {
+                    g_theta[d + 2] += w * h.signal_variance * rho;
+                }
+                let f = w * h.signal_variance * c * factor;
                 let ab = a * n + b;
                 for j in 0..d {
                     g_theta[j] += f * self.sq_diff[j][ab] * inv_l2[j];
                 }
             }
         }
-        // d(−ln p)/du = −½ tr(W ∂K/∂θ) · dθ/du
+        // d(−ln p)/du = −½ tr(W ∂K/∂θ) · dθ/du (θ itself, not its log, for the choice correlation)
         let grad = u
             .iter()
             .enumerate()
@@ -469,7 +519,7 @@ mod tests {
         let y: Vec<f64> = x.iter().map(|p| p[0] * p[0] - (3.0 * p[1]).cos()).collect();
         let (m, s) = standardisation(&y).unwrap();
         let ys: Vec<f64> = y.iter().map(|v| (v - m) / s).collect();
-        let f = NegLnLikelihood::new(&x, &ys);
+        let f = NegLnLikelihood::new(&x, &ys, 2, false);
         let u = vec![-0.3, 0.4, 0.2, -1.0];
         let (_, g) = f.compute(&u);
         for i in 0..u.len() {
@@ -483,8 +533,47 @@ mod tests {
     }
 
     #[test]
+    fn gradient_with_a_categorical_coordinate_matches_finite_differences() {
+        let x: Vec<Vec<f64>> = (0..15).map(|i| vec![(i as f64 * 0.37) % 1.0, (i as f64 * 0.61) % 1.0, (i % 3) as f64]).collect();
+        let y: Vec<f64> = x.iter().map(|p| p[0] * p[0] - (3.0 * p[1]).cos() + 0.5 * p[2]).collect();
+        let (m, s) = standardisation(&y).unwrap();
+        let ys: Vec<f64> = y.iter().map(|v| (v - m) / s).collect();
+        let f = NegLnLikelihood::new(&x, &ys, 2, true);
+        let u = vec![-0.3, 0.4, 0.2, -1.0, 0.3];
+        let (_, g) = f.compute(&u);
+        for i in 0..u.len() {
+            let mut up = u.clone();
+            let mut dn = u.clone();
+            up[i] += 1e-6;
+            dn[i] -= 1e-6;
+            let numeric = (f.compute(&up).0 - f.compute(&dn).0) / 2e-6;
+            assert!((numeric - g[i]).abs() < 1e-5 * numeric.abs().max(1.0), "∂/∂u{i}: {numeric} vs {}", g[i]);
+        }
+    }
+
+    #[test]
+    fn the_choice_correlation_is_learnt_high_for_shifted_copies_and_low_for_unrelated_functions() {
+        // Two choices over x ∈ [0, 1]: the same function shifted (θ near 1), or unrelated ones (θ small).
+        let xs: Vec<f64> = (0..10).map(|i| i as f64 / 9.0).collect();
+        let data = |g: &dyn Fn(f64, usize) -> f64| -> (Vec<Vec<f64>>, Vec<f64>) {
+            let x: Vec<Vec<f64>> = xs.iter().flat_map(|&v| [vec![v, 0.0], vec![v, 1.0]]).collect();
+            let y = x.iter().map(|p| g(p[0], p[1] as usize)).collect();
+            (x, y)
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (x, y) = data(&|v, c| (5.0 * v).sin() + 0.1 * c as f64);
+        let related = GaussianProcess::fit_mixed(x, &y, true, FitOptions::default(), None, &mut rng).unwrap();
+        let (x, y) = data(&|v, c| if c == 0 { (5.0 * v).sin() } else { (9.0 * v + 1.0).cos() * (1.0 - 2.0 * v) });
+        let unrelated = GaussianProcess::fit_mixed(x, &y, true, FitOptions::default(), None, &mut rng).unwrap();
+        let (t1, t2) = (related.hyperparameters().category_correlation.unwrap(), unrelated.hyperparameters().category_correlation.unwrap());
+        assert!(t1 > 0.8 && t2 < 0.5, "θ related {t1}, unrelated {t2}");
+        // Prediction for choice 1 at an unseen x borrows from choice 0 when related.
+        assert!((related.predict(&[0.5 / 9.0, 1.0]).mean - ((5.0 * 0.5 / 9.0f64).sin() + 0.1)).abs() < 0.05);
+    }
+
+    #[test]
     fn recovers_the_length_scale_of_samples_from_a_known_gp() {
-        let truth = Hyperparameters { length_scales: vec![0.2], signal_variance: 1.0, noise_variance: 1e-6 };
+        let truth = Hyperparameters { length_scales: vec![0.2], signal_variance: 1.0, noise_variance: 1e-6, category_correlation: None };
         let x = grid_1d(60);
         let l = factor(&x, &truth).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(11);
@@ -507,7 +596,7 @@ mod tests {
     #[test]
     fn triangular_inverse_inverts() {
         let x: Vec<Vec<f64>> = (0..9).map(|i| vec![i as f64 / 8.0, (i as f64 * 0.37) % 1.0]).collect();
-        let h = Hyperparameters { length_scales: vec![0.4, 0.6], signal_variance: 1.2, noise_variance: 1e-3 };
+        let h = Hyperparameters { length_scales: vec![0.4, 0.6], signal_variance: 1.2, noise_variance: 1e-3, category_correlation: None };
         let k = covariance_matrix(&x, &h, 0.0);
         let inv = inverse_from_cholesky(&factor(&x, &h).unwrap());
         let err = (&k * &inv - DMatrix::<f64>::identity(9, 9)).abs().max();

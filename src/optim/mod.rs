@@ -12,6 +12,7 @@ pub mod acquisition;
 pub mod bayes;
 pub mod benchmark;
 pub mod budget;
+pub mod cokriging;
 pub mod driver;
 pub mod evaluation;
 pub mod gp;
@@ -19,6 +20,7 @@ pub mod hypervolume;
 pub mod kernel;
 pub mod normal;
 pub mod random_search;
+pub mod space;
 pub mod test_functions;
 pub mod unit_box;
 
