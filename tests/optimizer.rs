@@ -7,6 +7,7 @@ use rayon::prelude::*;
 
 use catcher::optim::benchmark::{BenchReport, bench_seed};
 use catcher::optim::test_functions::ZDT1_REFERENCE;
+use catcher::optim::space::Space;
 use catcher::optim::{Evaluation, Method, Settings, TestFunction, optimize};
 
 fn regrets(r: &BenchReport) -> Vec<f64> {
@@ -84,7 +85,7 @@ fn argmin_nelder_mead_and_particle_swarm_run_through_the_same_driver() {
         assert_eq!(run.evaluations, 60);
         assert!(run.best.is_some());
     }
-    let e = catcher::optim::optimize(TestFunction::Zdt1, &Settings { method: Method::NelderMead, dim: 6, objectives: 2, budget: 5, batch: 1, initial: None, seed: 0, reference: None }, |_| {});
+    let e = catcher::optim::optimize(TestFunction::Zdt1, &Settings { method: Method::NelderMead, space: Space::continuous(6), objectives: 2, budget: 5, batch: 1, initial: None, seed: 0, reference: None }, |_| {});
     assert!(e.unwrap_err().to_string().contains("one objective"));
 }
 
@@ -100,7 +101,7 @@ impl CostFunction for FailingBranin {
 
 #[test]
 fn failed_evaluations_are_infeasible_and_never_stop_the_search() {
-    let settings = Settings { method: Method::Bo, dim: 2, objectives: 1, budget: 30, batch: 2, initial: None, seed: 4, reference: None };
+    let settings = Settings { method: Method::Bo, space: Space::continuous(2), objectives: 1, budget: 30, batch: 2, initial: None, seed: 4, reference: None };
     let trace = optimize(FailingBranin, &settings, |_| {}).unwrap();
     assert_eq!(trace.len(), 30);
     let failed = trace.0.iter().filter(|r| r.evaluation.failed).count();
@@ -117,7 +118,7 @@ fn failed_evaluations_are_infeasible_and_never_stop_the_search() {
 #[test]
 fn same_seed_same_points_and_a_shorter_budget_is_a_prefix() {
     let run = |budget: usize, seed: u64| {
-        let s = Settings { method: Method::Bo, dim: 2, objectives: 1, budget, batch: 3, initial: Some(6), seed, reference: None };
+        let s = Settings { method: Method::Bo, space: Space::continuous(2), objectives: 1, budget, batch: 3, initial: Some(6), seed, reference: None };
         optimize(TestFunction::Branin, &s, |_| {}).unwrap()
     };
     let (a, b, long) = (run(15, 1), run(15, 1), run(24, 1));

@@ -11,8 +11,10 @@ use argmin::core::{CostFunction, Error, Executor};
 use argmin::solver::neldermead::NelderMead;
 use rand::Rng;
 
+use super::cokriging::MultiFidelityGp;
 use super::gp::GaussianProcess;
 use super::normal::{ln_cdf, ln_h};
+use super::space::Space;
 use super::unit_box::{clamp, uniform};
 
 /// Smallest predictive standard deviation used, relative to the output scale
@@ -26,35 +28,75 @@ fn std_floor(gp: &GaussianProcess) -> f64 {
 
 /// The surrogates of one proposal.
 pub struct Surrogates {
+    pub space: Space,
     /// The (scalarised) objective to minimise.
-    pub objective: GaussianProcess,
-    /// One GP per constraint, feasible where g ≤ 0.
-    pub constraints: Vec<GaussianProcess>,
+    pub objective: MultiFidelityGp,
+    /// One surrogate per constraint, feasible where g ≤ 0.
+    pub constraints: Vec<MultiFidelityGp>,
     /// GP of a ±1 success label, present once a run has failed.
     pub success: Option<GaussianProcess>,
-    /// Best feasible objective value so far (`None`: nothing feasible yet).
+    /// Best feasible (truth) objective value so far (`None`: nothing feasible yet).
     pub incumbent: Option<f64>,
 }
 
 impl Surrogates {
-    /// ln a(x).
+    /// ln a(x) at the optimiser's vector x (its level included).
     pub fn ln_acquisition(&self, x: &[f64]) -> f64 {
+        let s = self.space.surrogate_input(x);
         let mut a = 0.0;
         if let Some(best) = self.incumbent {
-            let p = self.objective.predict(x);
-            let s = p.std_dev().max(std_floor(&self.objective));
-            a += s.ln() + ln_h((best - p.mean) / s);
+            let p = self.objective.predict(&s);
+            let sd = p.std_dev().max(MIN_STD * self.objective.output_scale());
+            a += sd.ln() + ln_h((best - p.mean) / sd);
         }
         for g in &self.constraints {
-            let p = g.predict(x);
-            a += ln_cdf(-p.mean / p.std_dev().max(std_floor(g)));
+            let p = g.predict(&s);
+            a += ln_cdf(-p.mean / p.std_dev().max(MIN_STD * g.output_scale()));
         }
         if let Some(g) = &self.success {
-            let p = g.predict(x);
+            let p = g.predict(&s);
             a += ln_cdf(p.mean / p.std_dev().max(std_floor(g)));
+        }
+        if self.space.multi_fidelity() {
+            let level = self.space.decode(x).level.min(self.objective.n_levels() - 1);
+            let top = self.space.top();
+            a += self.objective.correlation(&s, level).max(1e-300).ln() + (self.space.cost(top) / self.space.cost(level)).ln();
         }
         a
     }
+}
+
+/// Maximises `f` (of the optimiser's vector) over a mixed space: for each
+/// choice and each of the `levels` allowed, [`maximise`] over the choice's
+/// active variables (the others at the centre), anchors of the same choice
+/// projected onto them; the best of all wins.
+pub fn maximise_mixed(f: &dyn Fn(&[f64]) -> f64, space: &Space, levels: &[usize], anchors: &[Vec<f64>], rng: &mut impl Rng) -> Vec<f64> {
+    let choices: Vec<Option<usize>> = if space.categorical() { (0..space.choices.len()).map(Some).collect() } else { vec![None] };
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for &choice in &choices {
+        let dims = space.active_dims(choice);
+        for &level in levels {
+            let embed = |v: &[f64]| {
+                let mut u = vec![super::space::INACTIVE; space.continuous];
+                for (k, &j) in dims.iter().enumerate() {
+                    u[j] = v[k];
+                }
+                space.encode(&super::space::Point { u, choice, level })
+            };
+            let own: Vec<Vec<f64>> = anchors
+                .iter()
+                .filter(|a| space.decode(a).choice == choice)
+                .map(|a| dims.iter().map(|&j| a[j]).collect())
+                .collect();
+            let x = if dims.is_empty() { embed(&[]) } else { embed(&maximise(&|v: &[f64]| f(&embed(v)), dims.len(), &own, rng)) };
+            let v = f(&x);
+            let v = if v.is_nan() { f64::NEG_INFINITY } else { v };
+            if best.as_ref().is_none_or(|(b, _)| v > *b) {
+                best = Some((v, x));
+            }
+        }
+    }
+    best.map(|(_, x)| x).unwrap_or_else(|| space.encode(&super::space::Point { u: vec![0.5; space.continuous], choice: choices[0], level: levels[0] }))
 }
 
 /// Maximises `f` over the unit box: random candidates plus perturbations of
@@ -134,8 +176,9 @@ mod tests {
         let objective = GaussianProcess::new(x.clone(), &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0], hyper.clone()).unwrap();
         let ln_p = |unit: f64| {
             let s = Surrogates {
-                objective: objective.clone(),
-                constraints: vec![GaussianProcess::new(x.clone(), &g(unit), hyper.clone()).unwrap()],
+                space: Space::continuous(1),
+                objective: MultiFidelityGp::single(objective.clone()),
+                constraints: vec![MultiFidelityGp::single(GaussianProcess::new(x.clone(), &g(unit), hyper.clone()).unwrap())],
                 success: None,
                 incumbent: None,
             };

@@ -13,6 +13,20 @@
 //! - Failed evaluations are infeasible: they are left out of the objective
 //!   and constraint surrogates and a success surrogate steers away from them.
 //!
+//! - Mixed spaces ([`Space`]): a categorical variable enters the surrogates
+//!   through the exchangeable kernel of [`super::kernel`]; the acquisition is
+//!   maximised over each choice's active variables and the best choice wins.
+//! - Multi-fidelity: every surrogate is the co-kriging chain of
+//!   [`super::cokriging`]. The acquisition is Huang et al.'s (2006)
+//!   augmented EI per unit cost,
+//!     a(x, l) = EI_T(x) · corr(f_l(x), f_T(x)) · c_T / c_l · Π P(g ≤ 0),
+//!   maximised over (x, l) jointly: a cheap level wins where it still tells
+//!   much about the truth, the truth where the cheap level is already known.
+//!   The incumbent is the best feasible truth evaluation; screening
+//!   evaluations never count as found. The initial design is nested: a
+//!   maximin Latin hypercube at the cheapest level, with each higher level a
+//!   maximin subset of the one below. The budget is in cost units.
+//!
 //! Every proposal depends only on the data, the seed and the index of the
 //! next evaluation (its random stream), so a run replayed from stored
 //! evaluations proposes the same points again: that is how a killed study
@@ -22,9 +36,11 @@ use argmin::core::{CostFunction, Error, IterState, KV, Problem, Solver, Terminat
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use super::acquisition::{Surrogates, maximise};
+use super::acquisition::{Surrogates, maximise_mixed};
+use super::cokriging::{LevelData, MultiFidelityGp};
 use super::evaluation::{Evaluation, Record, best_feasible};
 use super::gp::{FitOptions, GaussianProcess, Hyperparameters};
+use super::space::Space;
 use super::unit_box::{self, maximin_latin_hypercube, uniform};
 
 /// The argmin state of the unit-box optimisers: the best point and its value.
@@ -33,38 +49,46 @@ pub type BoxState = IterState<Vec<f64>, (), (), (), (), f64>;
 /// Random stream of the initial design.
 const INITIAL_STREAM: u64 = u64::MAX;
 
-/// Bayesian optimiser over `[0, 1]^dim`.
+/// Bayesian optimiser over a [`Space`] (by default `[0, 1]^dim`).
 #[derive(Debug, Clone)]
 pub struct BayesianOptimizer {
-    dim: usize,
-    budget: usize,
+    space: Space,
+    /// In cost units (evaluations at a single fidelity).
+    budget: f64,
     batch: usize,
     initial: usize,
     seed: u64,
     fit: FitOptions,
     records: Vec<Record>,
-    /// Last fitted hyperparameters: objective, each constraint, success.
-    warm: Vec<Option<Hyperparameters>>,
+    /// Last fitted hyperparameters per surrogate (objective, each constraint, success) and level.
+    warm: Vec<Vec<Option<Hyperparameters>>>,
 }
 
 impl BayesianOptimizer {
     /// `initial` space-filling points, then batches of `batch` until `budget` evaluations.
     pub fn new(dim: usize, budget: usize, batch: usize, initial: usize, seed: u64) -> Self {
-        Self {
-            dim,
-            budget,
-            batch: batch.max(1),
-            initial: initial.clamp(1, budget.max(1)),
-            seed,
-            fit: FitOptions::default(),
-            records: Vec::new(),
-            warm: Vec::new(),
-        }
+        Self::over(Space::continuous(dim), budget as f64, batch, initial, seed)
+    }
+
+    /// Over a mixed or multi-fidelity space with a budget in cost units;
+    /// `initial` points at the cheapest level.
+    pub fn over(space: Space, budget: f64, batch: usize, initial: usize, seed: u64) -> Self {
+        let max_initial = (budget / space.cost(0)).floor().max(1.0) as usize;
+        Self { space, budget, batch: batch.max(1), initial: initial.clamp(1, max_initial), seed, fit: FitOptions::default(), records: Vec::new(), warm: Vec::new() }
     }
 
     /// The default initial design size for `dim` inputs: 2d + 2, at least 4.
     pub fn default_initial(dim: usize) -> usize {
         (2 * dim + 2).max(4)
+    }
+
+    /// The default initial design of a space: 2d + 2 points (a categorical
+    /// variable counting as one input, and at least one point per choice);
+    /// twice that at the cheapest level of a multi-fidelity space.
+    pub fn default_initial_for(space: &Space) -> usize {
+        let d = space.continuous + usize::from(space.categorical());
+        let n = Self::default_initial(d).max(space.choices.len());
+        if space.multi_fidelity() { 2 * n } else { n }
     }
 
     /// Starts from evaluations already made (for timing a proposal at a given data size).
@@ -77,50 +101,80 @@ impl BayesianOptimizer {
         &self.records
     }
 
+    /// Cost spent so far.
+    pub fn spent(&self) -> f64 {
+        self.records.iter().map(|r| self.space.cost_of(&r.x)).sum()
+    }
+
+    fn remaining(&self) -> f64 {
+        self.budget - self.spent() + 1e-9
+    }
+
     fn rng(&self, stream: u64) -> ChaCha8Rng {
         unit_box::stream(self.seed, stream)
     }
 
-    fn warm(&self, slot: usize) -> Option<&Hyperparameters> {
-        self.warm.get(slot).and_then(Option::as_ref)
+    fn warm(&self, slot: usize) -> &[Option<Hyperparameters>] {
+        self.warm.get(slot).map_or(&[], Vec::as_slice)
     }
 
-    fn set_warm(&mut self, slot: usize, h: &Hyperparameters) {
+    fn set_warm(&mut self, slot: usize, model: &MultiFidelityGp) {
         if self.warm.len() <= slot {
-            self.warm.resize(slot + 1, None);
+            self.warm.resize(slot + 1, Vec::new());
         }
-        self.warm[slot] = Some(h.clone());
+        self.warm[slot] = (0..model.n_levels()).map(|l| Some(model.hyperparameters(l).clone())).collect();
     }
 
-    /// The next `k` points.
+    /// The co-kriging surrogate of `values` (one per record of `ok`); levels
+    /// above the first one without data are left out.
+    fn fit_output(&mut self, ok: &[&Record], values: &[f64], slot: usize, rng: &mut ChaCha8Rng) -> Option<MultiFidelityGp> {
+        let mut data = vec![LevelData::default(); self.space.levels()];
+        for (r, v) in ok.iter().zip(values) {
+            let d = &mut data[self.space.decode(&r.x).level];
+            d.x.push(self.space.surrogate_input(&r.x));
+            d.y.push(*v);
+        }
+        let filled = data.iter().take_while(|d| !d.y.is_empty()).count();
+        data.truncate(filled);
+        if data.is_empty() {
+            return None;
+        }
+        let model = MultiFidelityGp::fit(data, self.space.categorical(), self.fit, self.warm(slot), rng).ok()?;
+        self.set_warm(slot, &model);
+        Some(model)
+    }
+
+    /// The next `k` points (fewer if the budget allows fewer).
     pub fn propose(&mut self, k: usize) -> Vec<Vec<f64>> {
         let mut rng = self.rng(self.records.len() as u64);
         let records = self.records.clone();
         let ok: Vec<&Record> = records.iter().filter(|r| !r.evaluation.failed).collect();
+        let width = self.space.width();
+        let top = self.space.top();
         if ok.len() < 2 {
-            return uniform(k, self.dim, &mut rng);
+            return self.random(k, &mut rng);
         }
-        let x_ok: Vec<Vec<f64>> = ok.iter().map(|r| r.x.clone()).collect();
         let n_obj = ok[0].evaluation.objectives.len();
         let n_con = ok[0].evaluation.constraints.len();
 
         let mut constraints = Vec::new();
         for c in 0..n_con {
             let y: Vec<f64> = ok.iter().map(|r| r.evaluation.constraints[c]).collect();
-            match GaussianProcess::fit(x_ok.clone(), &y, self.fit, self.warm(1 + c), &mut rng) {
-                Ok(gp) => {
-                    self.set_warm(1 + c, gp.hyperparameters());
-                    constraints.push(gp);
-                }
-                Err(_) => return self.random(k, &mut rng),
+            match self.fit_output(&ok, &y, 1 + c, &mut rng) {
+                Some(m) => constraints.push(m),
+                None => return self.random(k, &mut rng),
             }
         }
         let success = if ok.len() < records.len() {
-            let x_all: Vec<Vec<f64>> = records.iter().map(|r| r.x.clone()).collect();
+            let x_all: Vec<Vec<f64>> = records.iter().map(|r| self.space.surrogate_input(&r.x)).collect();
             let y: Vec<f64> = records.iter().map(|r| if r.evaluation.failed { -1.0 } else { 1.0 }).collect();
-            match GaussianProcess::fit(x_all, &y, self.fit, self.warm(1 + n_con), &mut rng) {
+            let warm = self.warm(1 + n_con).first().cloned().flatten();
+            match GaussianProcess::fit_mixed(x_all, &y, self.space.categorical(), self.fit, warm.as_ref(), &mut rng) {
                 Ok(gp) => {
-                    self.set_warm(1 + n_con, gp.hyperparameters());
+                    if self.warm.len() <= 1 + n_con {
+                        self.warm.resize(2 + n_con, Vec::new());
+                    }
+                    self.warm[1 + n_con] = vec![Some(gp.hyperparameters().clone())];
                     Some(gp)
                 }
                 Err(_) => None,
@@ -128,47 +182,82 @@ impl BayesianOptimizer {
         } else {
             None
         };
-        let feasible: Vec<bool> = ok.iter().map(|r| r.evaluation.feasible()).collect();
+        // Only truth evaluations count as found.
+        let truth: Vec<bool> = ok.iter().map(|r| self.space.decode(&r.x).level == top).collect();
+        let feasible: Vec<bool> = ok.iter().zip(&truth).map(|(r, t)| *t && r.evaluation.feasible()).collect();
 
-        let mut chosen: Vec<Vec<f64>> = Vec::new();
-        let mut single: Option<GaussianProcess> = None;
+        let mut chosen: Vec<(Vec<f64>, usize)> = Vec::new();
+        let mut single: Option<MultiFidelityGp> = None;
+        let mut budget_left = self.remaining();
         for _ in 0..k {
-            let targets = if n_obj == 1 {
-                ok.iter().map(|r| r.evaluation.objectives[0]).collect()
-            } else {
-                parego(&ok, &mut rng)
-            };
+            let affordable: Vec<usize> = (0..self.space.levels()).filter(|&l| self.space.cost(l) <= budget_left).collect();
+            if affordable.is_empty() {
+                break;
+            }
+            let targets = if n_obj == 1 { ok.iter().map(|r| r.evaluation.objectives[0]).collect() } else { parego(&ok, &mut rng) };
             let base = match (&single, n_obj) {
-                (Some(gp), 1) => gp.clone(),
-                _ => match GaussianProcess::fit(x_ok.clone(), &targets, self.fit, self.warm(0), &mut rng) {
-                    Ok(gp) => {
-                        self.set_warm(0, gp.hyperparameters());
+                (Some(m), 1) => m.clone(),
+                _ => match self.fit_output(&ok, &targets, 0, &mut rng) {
+                    Some(m) => {
                         if n_obj == 1 {
-                            single = Some(gp.clone());
+                            single = Some(m.clone());
                         }
-                        gp
+                        m
                     }
-                    Err(_) => return self.random(k, &mut rng),
+                    None => return self.random(k, &mut rng),
                 },
             };
             let incumbent = targets.iter().zip(&feasible).filter(|(_, f)| **f).map(|(t, _)| *t).reduce(f64::min);
             let surrogates = Surrogates {
-                objective: believe(&base, &chosen),
-                constraints: constraints.iter().map(|g| believe(g, &chosen)).collect(),
-                success: success.as_ref().map(|g| believe(g, &chosen)),
+                space: self.space.clone(),
+                objective: believe(&base, &self.space, &chosen),
+                constraints: constraints.iter().map(|g| believe(g, &self.space, &chosen)).collect(),
+                success: success.as_ref().map(|g| believe_gp(g, &self.space, &chosen)),
                 incumbent,
             };
             let mut order: Vec<usize> = (0..ok.len()).filter(|&i| feasible[i]).collect();
             order.sort_by(|&a, &b| targets[a].total_cmp(&targets[b]));
-            let anchors: Vec<Vec<f64>> = order.iter().take(3).map(|&i| x_ok[i].clone()).chain(chosen.iter().cloned()).collect();
-            let x = maximise(&|x: &[f64]| surrogates.ln_acquisition(x), self.dim, &anchors, &mut rng);
-            chosen.push(x);
+            let anchors: Vec<Vec<f64>> = order.iter().take(3).map(|&i| ok[i].x.clone()).chain(chosen.iter().map(|c| c.0.clone())).collect();
+            let x = maximise_mixed(&|x: &[f64]| surrogates.ln_acquisition(x), &self.space, &affordable, &anchors, &mut rng);
+            debug_assert_eq!(x.len(), width);
+            let level = self.space.decode(&x).level;
+            budget_left -= self.space.cost(level);
+            chosen.push((x, level));
         }
-        chosen
+        chosen.into_iter().map(|(x, _)| x).collect()
     }
 
+    /// Uniform points at the truth level (a fallback when a surrogate cannot be fitted).
     fn random(&self, k: usize, rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
-        uniform(k, self.dim, rng)
+        let n = ((self.remaining() / self.space.cost(self.space.top())).floor().max(0.0) as usize).min(k);
+        uniform(n, self.space.width(), rng).into_iter().map(|x| self.space.at_level(&x, self.space.top())).collect()
+    }
+
+    /// The nested initial design: `initial` maximin points at level 0 and, at
+    /// each level above, a maximin subset of half the points below (at least two).
+    fn initial_design(&self) -> Vec<Vec<f64>> {
+        let mut rng = self.rng(INITIAL_STREAM);
+        let d = self.space.continuous + usize::from(self.space.categorical());
+        let raw = maximin_latin_hypercube(self.initial, d, 50, &mut rng);
+        let encode = |v: &[f64], level: usize| {
+            let mut x = v.to_vec();
+            if self.space.multi_fidelity() {
+                x.push(0.0);
+            }
+            self.space.at_level(&x, level)
+        };
+        let mut points: Vec<Vec<f64>> = raw.iter().map(|v| encode(v, 0)).collect();
+        let mut previous: Vec<usize> = (0..raw.len()).collect();
+        let mut spent: f64 = points.len() as f64 * self.space.cost(0);
+        for level in 1..self.space.levels() {
+            let want = (previous.len() / 2).max(2).min(previous.len());
+            let affordable = ((self.budget - spent) / self.space.cost(level)).floor().max(0.0) as usize;
+            let subset = maximin_subset(&raw, &previous, want.min(affordable));
+            spent += subset.len() as f64 * self.space.cost(level);
+            points.extend(subset.iter().map(|&i| encode(&raw[i], level)));
+            previous = subset;
+        }
+        points
     }
 
     fn evaluate<O>(&mut self, problem: &mut Problem<O>, points: Vec<Vec<f64>>) -> Result<(), Error>
@@ -176,14 +265,15 @@ impl BayesianOptimizer {
         O: CostFunction<Param = Vec<f64>, Output = Evaluation>,
     {
         let evaluations = problem.bulk_cost(&points)?;
-        self.records.extend(points.into_iter().zip(evaluations).map(|(x, evaluation)| Record { x, evaluation }));
+        let space = &self.space;
+        self.records.extend(points.into_iter().zip(evaluations).map(|(x, evaluation)| Record { screening: space.screening(&x), x, evaluation }));
         Ok(())
     }
 
     /// The state after new evaluations: best feasible point by the first objective.
     fn update(&self, state: BoxState) -> (BoxState, Option<KV>) {
         let best = best_feasible(&self.records);
-        let kv = argmin::kv!("evaluations" => self.records.len() as u64;);
+        let kv = argmin::kv!("evaluations" => self.records.len() as u64; "cost" => self.spent(););
         match best {
             Some(r) => (state.param(r.x.clone()).cost(r.evaluation.objectives[0]), Some(kv)),
             None => (state, Some(kv)),
@@ -191,13 +281,54 @@ impl BayesianOptimizer {
     }
 }
 
-/// The believer: the GP conditioned also on `pending` at its own predictions.
-fn believe(gp: &GaussianProcess, pending: &[Vec<f64>]) -> GaussianProcess {
+/// Greedy maximin subset of `from` (indices into `points`) of size `n`: the
+/// first point, then each time the one farthest from those taken.
+fn maximin_subset(points: &[Vec<f64>], from: &[usize], n: usize) -> Vec<usize> {
+    let mut taken: Vec<usize> = Vec::new();
+    if n == 0 || from.is_empty() {
+        return taken;
+    }
+    taken.push(from[0]);
+    let dist = |a: usize, b: usize| points[a].iter().zip(&points[b]).map(|(x, y)| (x - y).powi(2)).sum::<f64>();
+    while taken.len() < n.min(from.len()) {
+        let next = from
+            .iter()
+            .filter(|i| !taken.contains(i))
+            .max_by(|&&a, &&b| {
+                let da = taken.iter().map(|&t| dist(a, t)).fold(f64::INFINITY, f64::min);
+                let db = taken.iter().map(|&t| dist(b, t)).fold(f64::INFINITY, f64::min);
+                da.total_cmp(&db)
+            })
+            .copied();
+        match next {
+            Some(i) => taken.push(i),
+            None => break,
+        }
+    }
+    taken
+}
+
+/// The believer: the surrogate conditioned also on `pending` at its own
+/// predictions, each at the level it will be evaluated at.
+fn believe(model: &MultiFidelityGp, space: &Space, pending: &[(Vec<f64>, usize)]) -> MultiFidelityGp {
+    let mut m = model.clone();
+    for (x, level) in pending {
+        let level = (*level).min(m.n_levels() - 1);
+        let s = space.surrogate_input(x);
+        let y = m.predict_level(&s, level).mean;
+        m = m.with_extra(level, &[s], &[y]).unwrap_or(m);
+    }
+    m
+}
+
+/// The believer for the success classifier (one level).
+fn believe_gp(gp: &GaussianProcess, space: &Space, pending: &[(Vec<f64>, usize)]) -> GaussianProcess {
     if pending.is_empty() {
         return gp.clone();
     }
-    let y: Vec<f64> = pending.iter().map(|x| gp.predict(x).mean).collect();
-    gp.with_extra(pending, &y).unwrap_or_else(|_| gp.clone())
+    let x: Vec<Vec<f64>> = pending.iter().map(|(x, _)| space.surrogate_input(x)).collect();
+    let y: Vec<f64> = x.iter().map(|s| gp.predict(s).mean).collect();
+    gp.with_extra(&x, &y).unwrap_or_else(|_| gp.clone())
 }
 
 /// ParEGO's augmented Chebyshev scalarisation with random weights.
@@ -228,25 +359,26 @@ where
     const NAME: &'static str = "Bayesian optimisation (GP, log-EI, ParEGO, Kriging believer)";
 
     fn init(&mut self, problem: &mut Problem<O>, state: BoxState) -> Result<(BoxState, Option<KV>), Error> {
-        let mut rng = self.rng(INITIAL_STREAM);
-        let n = self.initial.min(self.budget);
-        let points = maximin_latin_hypercube(n, self.dim, 50, &mut rng);
         // One bulk call: the whole initial design runs in parallel.
+        let points = self.initial_design();
         self.evaluate(problem, points)?;
         Ok(self.update(state))
     }
 
     fn next_iter(&mut self, problem: &mut Problem<O>, state: BoxState) -> Result<(BoxState, Option<KV>), Error> {
-        let k = self.batch.min(self.budget.saturating_sub(self.records.len()));
-        if k > 0 {
-            let points = self.propose(k);
+        let points = self.propose(self.batch);
+        if points.is_empty() {
+            // Nothing affordable is left: stop rather than loop.
+            self.budget = self.spent();
+        } else {
             self.evaluate(problem, points)?;
         }
         Ok(self.update(state))
     }
 
     fn terminate(&mut self, _state: &BoxState) -> TerminationStatus {
-        if self.records.len() >= self.budget {
+        let cheapest = (0..self.space.levels()).map(|l| self.space.cost(l)).fold(f64::INFINITY, f64::min);
+        if self.remaining() < cheapest {
             TerminationStatus::Terminated(TerminationReason::SolverConverged)
         } else {
             TerminationStatus::NotTerminated

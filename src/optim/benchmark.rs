@@ -47,7 +47,7 @@ pub fn bench_seed(function: TestFunction, method: Method, seed: u64, budget: usi
     {
         let settings = Settings {
             method,
-            dim: function.dim(),
+            space: super::space::Space::continuous(function.dim()),
             objectives: function.objectives(),
             budget,
             batch,
@@ -106,7 +106,7 @@ pub fn iteration_cost(evaluations: usize, dim: usize, batch: usize) -> Iteration
     let record = |x: Vec<f64>| {
         let f = x.iter().map(|v| (3.0 * v).sin() + v * v).sum::<f64>();
         let g = x.iter().sum::<f64>() - 0.6 * dim as f64;
-        Record { evaluation: Evaluation::new(vec![f], vec![g]), x }
+        Record { evaluation: Evaluation::new(vec![f], vec![g]), x, screening: false }
     };
     let (cold, warm): (Vec<f64>, Vec<f64>) = (0..REPEATS)
         .map(|seed| {

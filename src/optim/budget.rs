@@ -9,6 +9,7 @@ use std::sync::{Arc, Mutex};
 use argmin::core::{CostFunction, Error, SendAlias, SyncAlias};
 
 use super::evaluation::{Evaluation, Record, Trace};
+use super::space::Space;
 use super::unit_box::clamp;
 
 /// Returned (as the argmin error) when the budget is spent: the normal end
@@ -24,13 +25,15 @@ const FAILED: f64 = 1e9;
 /// A problem on `[0, 1]^d` with a budget and a shared trace.
 pub struct Budgeted<P> {
     inner: P,
-    budget: usize,
+    /// In cost units: evaluations at a single fidelity, Σ level costs otherwise.
+    budget: f64,
+    space: Space,
     trace: Arc<Mutex<Trace>>,
 }
 
 impl<P> Budgeted<P> {
-    pub fn new(inner: P, budget: usize, trace: Arc<Mutex<Trace>>) -> Self {
-        Self { inner, budget, trace }
+    pub fn new(inner: P, budget: f64, space: Space, trace: Arc<Mutex<Trace>>) -> Self {
+        Self { inner, budget, space, trace }
     }
 }
 
@@ -51,15 +54,22 @@ where
         Evaluation: SendAlias,
         Self: SyncAlias,
     {
-        let used = self.trace.lock().map_err(|_| Error::msg("trace lock poisoned"))?.len();
-        let allowed = self.budget.saturating_sub(used).min(params.len());
+        let spent: f64 = self.trace.lock().map_err(|_| Error::msg("trace lock poisoned"))?.0.iter().map(|r| self.space.cost_of(&r.x)).sum();
+        let mut left = self.budget - spent + 1e-9;
+        let allowed = params
+            .iter()
+            .take_while(|p| {
+                left -= self.space.cost_of(Borrow::<Vec<f64>>::borrow(*p));
+                left >= 0.0
+            })
+            .count();
         if allowed == 0 {
             return Err(BudgetExhausted.into());
         }
         let points: Vec<Vec<f64>> = params[..allowed].iter().map(|p| clamp(p.borrow())).collect();
         let evaluations = self.inner.bulk_cost(&points)?;
         let mut trace = self.trace.lock().map_err(|_| Error::msg("trace lock poisoned"))?;
-        trace.0.extend(points.into_iter().zip(evaluations.iter().cloned()).map(|(x, evaluation)| Record { x, evaluation }));
+        trace.0.extend(points.into_iter().zip(evaluations.iter().cloned()).map(|(x, evaluation)| Record { screening: self.space.screening(&x), x, evaluation }));
         if allowed < params.len() {
             return Err(BudgetExhausted.into());
         }

@@ -81,6 +81,13 @@ impl MultiFidelityGp {
         Ok(Self { levels })
     }
 
+    /// A one-level chain: the GP itself.
+    pub fn single(gp: GaussianProcess) -> Self {
+        let (x, y) = gp.data();
+        let data = LevelData { x: x.to_vec(), y: y.to_vec() };
+        Self { levels: vec![Level { data, rho: 1.0, gp }] }
+    }
+
     pub fn n_levels(&self) -> usize {
         self.levels.len()
     }

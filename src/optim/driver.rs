@@ -16,6 +16,7 @@ use super::bayes::{BayesianOptimizer, BoxState};
 use super::budget::{BudgetExhausted, Budgeted, Penalised};
 use super::evaluation::{Evaluation, Trace};
 use super::random_search::RandomSearch;
+use super::space::Space;
 use super::unit_box;
 
 /// The optimisation methods.
@@ -60,8 +61,10 @@ impl Method {
 #[derive(Debug, Clone)]
 pub struct Settings {
     pub method: Method,
-    pub dim: usize,
+    /// What is searched: continuous variables, a categorical one, fidelity levels.
+    pub space: Space,
     pub objectives: usize,
+    /// Evaluations; with fidelity levels, cost units (Σ of the levels' costs).
     pub budget: usize,
     pub batch: usize,
     /// Initial space-filling points (Bayesian optimisation); `None`: 2d + 2.
@@ -77,7 +80,9 @@ pub struct Progress {
     pub iteration: u64,
     pub evaluations: usize,
     pub budget: usize,
-    /// Best feasible first objective.
+    /// Cost spent (evaluations at a single fidelity).
+    pub cost: f64,
+    /// Best feasible first objective (truth evaluations only).
     pub best: Option<f64>,
     /// Feasible evaluations so far.
     pub feasible: usize,
@@ -93,6 +98,14 @@ pub enum OptimizeError {
     NoVariables,
     #[error("budget must be at least 1")]
     NoBudget,
+    #[error("{method} searches continuous variables only; a categorical variable needs bo or random")]
+    Categorical { method: &'static str },
+    #[error("multi-fidelity search needs bo (got {method})")]
+    MultiFidelityMethod { method: &'static str },
+    #[error("multi-fidelity search takes one objective (give the others as constraints); this problem has {0}")]
+    MultiFidelityObjectives(usize),
+    #[error("the budget ({budget}) is less than one evaluation at the cheapest fidelity (cost {cheapest})")]
+    BudgetBelowCost { budget: usize, cheapest: f64 },
     #[error("{0}")]
     Problem(String),
 }
@@ -101,6 +114,7 @@ type Callback = Arc<Mutex<dyn FnMut(&Progress) + Send>>;
 
 struct Reporter {
     trace: Arc<Mutex<Trace>>,
+    space: Space,
     budget: usize,
     reference: Option<[f64; 2]>,
     callback: Callback,
@@ -112,6 +126,7 @@ impl Reporter {
         let p = Progress {
             iteration,
             evaluations: trace.len(),
+            cost: trace.0.iter().map(|r| self.space.cost_of(&r.x)).sum(),
             budget: self.budget,
             best: trace.best_history().last().copied().flatten(),
             feasible: trace.0.iter().filter(|r| r.evaluation.feasible()).count(),
@@ -137,8 +152,23 @@ pub fn optimize<P>(problem: P, settings: &Settings, progress: impl FnMut(&Progre
 where
     P: CostFunction<Param = Vec<f64>, Output = Evaluation>,
 {
-    if settings.dim == 0 {
+    let space = &settings.space;
+    if space.width() == 0 {
         return Err(OptimizeError::NoVariables);
+    }
+    if space.categorical() && matches!(settings.method, Method::NelderMead | Method::Pso) {
+        return Err(OptimizeError::Categorical { method: settings.method.name() });
+    }
+    if space.multi_fidelity() {
+        if settings.method != Method::Bo {
+            return Err(OptimizeError::MultiFidelityMethod { method: settings.method.name() });
+        }
+        if settings.objectives > 1 {
+            return Err(OptimizeError::MultiFidelityObjectives(settings.objectives));
+        }
+        if (settings.budget as f64) < space.cost(0) {
+            return Err(OptimizeError::BudgetBelowCost { budget: settings.budget, cheapest: space.cost(0) });
+        }
     }
     if settings.budget == 0 {
         return Err(OptimizeError::NoBudget);
@@ -148,13 +178,13 @@ where
     }
     let trace = Arc::new(Mutex::new(Trace::default()));
     let callback: Callback = Arc::new(Mutex::new(progress));
-    let reporter = || Reporter { trace: trace.clone(), budget: settings.budget, reference: settings.reference, callback: callback.clone() };
-    let problem = Budgeted::new(problem, settings.budget, trace.clone());
-    let (d, budget, batch, seed) = (settings.dim, settings.budget, settings.batch.max(1), settings.seed);
+    let reporter = || Reporter { trace: trace.clone(), space: space.clone(), budget: settings.budget, reference: settings.reference, callback: callback.clone() };
+    let problem = Budgeted::new(problem, settings.budget as f64, space.clone(), trace.clone());
+    let (d, budget, batch, seed) = (space.width(), settings.budget, settings.batch.max(1), settings.seed);
     let outcome: Result<(), Error> = match settings.method {
         Method::Bo => {
-            let initial = settings.initial.unwrap_or(BayesianOptimizer::default_initial(d));
-            let solver = BayesianOptimizer::new(d, budget, batch, initial, seed);
+            let initial = settings.initial.unwrap_or(BayesianOptimizer::default_initial_for(space));
+            let solver = BayesianOptimizer::over(space.clone(), budget as f64, batch, initial, seed);
             Executor::new(problem, solver).add_observer(reporter(), ObserverMode::Always).run().map(|_| ())
         }
         Method::Random => {
@@ -246,7 +276,7 @@ mod swarm_tests {
         assert_eq!(swarm_size(2, 50), 50);
         assert_eq!(swarm_size(2, 1), 10);
         assert_eq!(swarm_size(20, 1), 40);
-        let settings = Settings { method: Method::Pso, dim: 2, objectives: 1, budget: 120, batch: 50, initial: None, seed: 1, reference: None };
+        let settings = Settings { method: Method::Pso, space: Space::continuous(2), objectives: 1, budget: 120, batch: 50, initial: None, seed: 1, reference: None };
         let trace = optimize(Sphere, &settings, |_| {}).unwrap();
         assert!(trace.len() <= 120 && trace.len() >= 50, "{}", trace.len());
     }

@@ -35,13 +35,16 @@ impl Evaluation {
 pub struct Record {
     pub x: Vec<f64>,
     pub evaluation: Evaluation,
+    /// Evaluated below the truth fidelity: it steers the search, but is never a result.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub screening: bool,
 }
 
 /// The feasible record with the lowest first objective.
 pub fn best_feasible(records: &[Record]) -> Option<&Record> {
     records
         .iter()
-        .filter(|r| r.evaluation.feasible())
+        .filter(|r| !r.screening && r.evaluation.feasible())
         .min_by(|a, b| a.evaluation.objectives[0].total_cmp(&b.evaluation.objectives[0]))
 }
 
@@ -69,7 +72,7 @@ impl Trace {
         self.0
             .iter()
             .map(|r| {
-                if r.evaluation.feasible() {
+                if !r.screening && r.evaluation.feasible() {
                     let f = r.evaluation.objectives[0];
                     best = Some(best.map_or(f, |b| b.min(f)));
                 }
@@ -91,7 +94,7 @@ impl Trace {
     fn front_points(&self, n: usize) -> Vec<[f64; 2]> {
         self.0[..n]
             .iter()
-            .filter(|r| r.evaluation.feasible() && r.evaluation.objectives.len() >= 2)
+            .filter(|r| !r.screening && r.evaluation.feasible() && r.evaluation.objectives.len() >= 2)
             .map(|r| [r.evaluation.objectives[0], r.evaluation.objectives[1]])
             .collect()
     }

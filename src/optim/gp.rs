@@ -231,6 +231,11 @@ impl GaussianProcess {
         self.ln_likelihood
     }
 
+    /// The data as given.
+    pub fn data(&self) -> (&[Vec<f64>], &[f64]) {
+        (&self.x, &self.y)
+    }
+
     pub fn len(&self) -> usize {
         self.x.len()
     }

@@ -32,7 +32,7 @@ where
         let k = self.batch.min(self.budget.saturating_sub(n));
         let points = uniform(k, self.dim, &mut stream(self.seed, n as u64));
         let evaluations = problem.bulk_cost(&points)?;
-        self.records.extend(points.into_iter().zip(evaluations).map(|(x, evaluation)| Record { x, evaluation }));
+        self.records.extend(points.into_iter().zip(evaluations).map(|(x, evaluation)| Record { x, evaluation, screening: false }));
         let kv = argmin::kv!("evaluations" => self.records.len() as u64;);
         Ok(match best_feasible(&self.records) {
             Some(r) => (state.param(r.x.clone()).cost(r.evaluation.objectives[0]), Some(kv)),

@@ -408,7 +408,7 @@ pub fn optimize_study(
     };
     let settings = Settings {
         method,
-        dim: spec.design.len(),
+        space: crate::optim::space::Space::continuous(spec.design.len()),
         objectives: transform.goals.len(),
         budget: resolved.budget,
         batch: resolved.batch,
