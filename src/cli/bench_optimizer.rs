@@ -8,7 +8,9 @@ use super::UsageError;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Test function: branin, hartmann6, zdt1 (two objectives) or gramacy (constrained).
+    /// Test function: branin, hartmann6, zdt1 (two objectives), gramacy (constrained),
+    /// or the two-fidelity forrester-mf and branin-mf (multi- against single-fidelity BO,
+    /// cost ratio 1:10; `--budget` is then single-fidelity BO's truth evaluations, default 10 and 20).
     #[arg(long, required_unless_present = "iteration_cost")]
     pub function: Option<String>,
     /// Instead: time one Bayesian-optimisation iteration (fit + acquisition) after
@@ -21,9 +23,9 @@ pub struct Args {
     /// Number of seeds (0, 1, …).
     #[arg(long, default_value_t = 10)]
     pub seeds: u64,
-    /// Evaluations per seed.
-    #[arg(long, default_value_t = 50)]
-    pub budget: usize,
+    /// Evaluations per seed (default 50).
+    #[arg(long)]
+    pub budget: Option<usize>,
     /// Points per iteration.
     #[arg(long, default_value_t = 1)]
     pub batch: usize,
@@ -52,22 +54,27 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    let name = a.function.unwrap_or_default();
+    let name = a.function.clone().unwrap_or_default();
+    if let Some(f) = catcher::optim::test_functions::MultiFidelityFunction::parse(&name) {
+        return multi_fidelity(f, &a);
+    }
     let function = TestFunction::parse(&name).ok_or_else(|| {
-        UsageError(format!("--function: unknown test function '{name}', expected one of {}", TestFunction::NAMES.join(", ")))
+        let names: Vec<&str> = TestFunction::NAMES.iter().chain(&catcher::optim::test_functions::MultiFidelityFunction::NAMES).copied().collect();
+        UsageError(format!("--function: unknown test function '{name}', expected one of {}", names.join(", ")))
     })?;
     let method = Method::parse(&a.method)
         .ok_or_else(|| UsageError(format!("--method: unknown method '{}', expected one of {}", a.method, Method::NAMES.join(", "))))?;
-    if a.budget == 0 || a.seeds == 0 || a.batch == 0 {
+    let budget = a.budget.unwrap_or(50);
+    if budget == 0 || a.seeds == 0 || a.batch == 0 {
         return Err(UsageError("--budget, --seeds and --batch must be ≥ 1".into()).into());
     }
-    let report = bench(function, method, a.seeds, a.budget, a.batch).map_err(|e| UsageError(e.to_string()))?;
+    let report = bench(function, method, a.seeds, budget, a.batch).map_err(|e| UsageError(e.to_string()))?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
         return Ok(());
     }
     let what = if function.objectives() == 2 { "hypervolume" } else { "best" };
-    println!("{} ({}-D) by {}, budget {}, batch {}; optimum {}", function.name(), report.dim, method.name(), a.budget, a.batch, report.optimum);
+    println!("{} ({}-D) by {}, budget {}, batch {}; optimum {}", function.name(), report.dim, method.name(), budget, a.batch, report.optimum);
     println!("{:>5} {:>12} {:>10} {:>6} {:>10}", "seed", what, "regret", "evals", "s/iter");
     for r in &report.runs {
         let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
@@ -75,5 +82,45 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let regrets: Vec<f64> = report.runs.iter().map(|r| r.regret.unwrap_or(f64::INFINITY)).collect();
     println!("median regret {:.6}", catcher::optim::benchmark::median(&regrets));
+    Ok(())
+}
+
+/// Multi-fidelity BO against single-fidelity BO at equal cost, seeds in parallel.
+fn multi_fidelity(f: catcher::optim::test_functions::MultiFidelityFunction, a: &Args) -> anyhow::Result<()> {
+    use catcher::optim::benchmark::{bench_multi_fidelity_seed, multi_fidelity_report};
+    use catcher::optim::test_functions::MultiFidelityFunction;
+    use rayon::prelude::*;
+    let budget = a.budget.unwrap_or(match f {
+        MultiFidelityFunction::ForresterMf => 10,
+        MultiFidelityFunction::BraninMf => 20,
+    });
+    if budget < 2 || a.seeds == 0 {
+        return Err(UsageError(format!("--budget must be ≥ 2 and --seeds ≥ 1 (got {budget} and {})", a.seeds)).into());
+    }
+    if a.method != "bo" || a.batch != 1 {
+        return Err(UsageError("--method and --batch: the two-fidelity benchmark compares bo with batch 1".into()).into());
+    }
+    let started = std::time::Instant::now();
+    let runs = (0..a.seeds).into_par_iter().map(|s| bench_multi_fidelity_seed(f, s, budget)).collect::<Result<Vec<_>, _>>().map_err(|e| UsageError(e.to_string()))?;
+    let report = multi_fidelity_report(f, budget, runs);
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    println!(
+        "{} ({}-D): single-fidelity BO, {budget} truth evaluations (cost {}), against multi-fidelity BO with the same cost; cheap:truth cost {}",
+        f.name(),
+        report.dim,
+        budget as f64 * catcher::optim::benchmark::TRUTH_COST,
+        report.cost_ratio_cheap_to_truth
+    );
+    println!("{:>5} {:>12} {:>12} {:>10} {:>12} {:>7} {:>7}", "seed", "SF regret", "MF regret", "cost ratio", "MF cost", "truth", "cheap");
+    for r in &report.runs {
+        let ratio = r.cost_ratio.map_or("never".to_string(), |v| format!("{v:.3}"));
+        let cost = r.multi_cost_to_match.map_or("-".to_string(), |v| format!("{v:.0}"));
+        println!("{:>5} {:>12.3e} {:>12.3e} {:>10} {:>12} {:>7} {:>7}", r.seed, r.single_regret, r.multi_regret, ratio, cost, r.multi_truth_evaluations, r.multi_cheap_evaluations);
+    }
+    let m = report.median_cost_ratio.map_or("∞ (most seeds never matched)".to_string(), |v| format!("{v:.3}"));
+    println!("median cost ratio {m} ({} of {} seeds matched single-fidelity BO's final regret); {:.1} s", report.seeds_matched, report.runs.len(), started.elapsed().as_secs_f64());
     Ok(())
 }

@@ -57,11 +57,6 @@ impl Surrogates {
             let p = g.predict(&s);
             a += ln_cdf(p.mean / p.std_dev().max(std_floor(g)));
         }
-        if self.space.multi_fidelity() {
-            let level = self.space.decode(x).level.min(self.objective.n_levels() - 1);
-            let top = self.space.top();
-            a += self.objective.correlation(&s, level).max(1e-300).ln() + (self.space.cost(top) / self.space.cost(level)).ln();
-        }
         a
     }
 }

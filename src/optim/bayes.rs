@@ -17,15 +17,17 @@
 //!   through the exchangeable kernel of [`super::kernel`]; the acquisition is
 //!   maximised over each choice's active variables and the best choice wins.
 //! - Multi-fidelity: every surrogate is the co-kriging chain of
-//!   [`super::cokriging`]. The acquisition is Huang et al.'s (2006)
-//!   augmented EI per unit cost,
-//!     a(x, l) = EI_T(x) · corr(f_l(x), f_T(x)) · c_T / c_l · Π P(g ≤ 0),
-//!   maximised over (x, l) jointly: a cheap level wins where it still tells
-//!   much about the truth, the truth where the cheap level is already known.
-//!   The incumbent is the best feasible truth evaluation; screening
-//!   evaluations never count as found. The initial design is nested: a
-//!   maximin Latin hypercube at the cheapest level, with each higher level a
-//!   maximin subset of the one below. The budget is in cost units.
+//!   [`super::cokriging`]. The next point x* maximises the acquisition of
+//!   the truth's prediction; the level follows the rule of BOCA (Kandasamy
+//!   et al. 2017, ICML): evaluate x* at the cheapest level l whose
+//!   prediction there is still uncertain, σ_l(x*) > γ_l with
+//!   γ_l = 0.1 √(c_l / c_T) × the spread of level l's data, else at the
+//!   truth. Cheap drops screen a candidate; once the cheap level is known
+//!   at x*, and x* still wins, an expensive drop confirms it. The incumbent
+//!   is the best feasible truth evaluation: screening evaluations never
+//!   count as found. The initial design is nested: a maximin Latin
+//!   hypercube at the cheapest level, each higher level a maximin subset of
+//!   the one below. The budget is in cost units.
 //!
 //! Every proposal depends only on the data, the seed and the index of the
 //! next evaluation (its random stream), so a run replayed from stored
@@ -45,6 +47,9 @@ use super::unit_box::{self, maximin_latin_hypercube, uniform};
 
 /// The argmin state of the unit-box optimisers: the best point and its value.
 pub type BoxState = IterState<Vec<f64>, (), (), (), (), f64>;
+
+/// γ_l of the level rule, as a fraction of level l's data spread at the cost ratio 1.
+const SCREEN_FRACTION: f64 = 0.1;
 
 /// Random stream of the initial design.
 const INITIAL_STREAM: u64 = u64::MAX;
@@ -74,7 +79,10 @@ impl BayesianOptimizer {
     /// `initial` points at the cheapest level.
     pub fn over(space: Space, budget: f64, batch: usize, initial: usize, seed: u64) -> Self {
         let max_initial = (budget / space.cost(0)).floor().max(1.0) as usize;
-        Self { space, budget, batch: batch.max(1), initial: initial.clamp(1, max_initial), seed, fit: FitOptions::default(), records: Vec::new(), warm: Vec::new() }
+        // Co-kriging levels and the choice correlation add local optima to the
+        // likelihood (a level fitted as noise instead of interpolated): more starts.
+        let fit = if space.multi_fidelity() || space.categorical() { FitOptions { restarts: 8, warm_restarts: 3, max_iters: 60 } } else { FitOptions::default() };
+        Self { space, budget, batch: batch.max(1), initial: initial.clamp(1, max_initial), seed, fit, records: Vec::new(), warm: Vec::new() }
     }
 
     /// The default initial design size for `dim` inputs: 2d + 2, at least 4.
@@ -218,9 +226,19 @@ impl BayesianOptimizer {
             let mut order: Vec<usize> = (0..ok.len()).filter(|&i| feasible[i]).collect();
             order.sort_by(|&a, &b| targets[a].total_cmp(&targets[b]));
             let anchors: Vec<Vec<f64>> = order.iter().take(3).map(|&i| ok[i].x.clone()).chain(chosen.iter().map(|c| c.0.clone())).collect();
-            let x = maximise_mixed(&|x: &[f64]| surrogates.ln_acquisition(x), &self.space, &affordable, &anchors, &mut rng);
+            let x = maximise_mixed(&|x: &[f64]| surrogates.ln_acquisition(x), &self.space, &[top], &anchors, &mut rng);
             debug_assert_eq!(x.len(), width);
-            let level = self.space.decode(&x).level;
+            let s = self.space.surrogate_input(&x);
+            let screen = affordable.iter().copied().filter(|&l| l < top && l < surrogates.objective.n_levels()).find(|&l| {
+                let gamma = SCREEN_FRACTION * (self.space.cost(l) / self.space.cost(top)).sqrt() * surrogates.objective.spread(l);
+                surrogates.objective.predict_level(&s, l).std_dev() > gamma
+            });
+            let level = match screen {
+                Some(l) => l,
+                None if affordable.contains(&top) => top,
+                None => affordable[affordable.len() - 1],
+            };
+            let x = self.space.at_level(&x, level);
             budget_left -= self.space.cost(level);
             chosen.push((x, level));
         }
@@ -234,7 +252,8 @@ impl BayesianOptimizer {
     }
 
     /// The nested initial design: `initial` maximin points at level 0 and, at
-    /// each level above, a maximin subset of half the points below (at least two).
+    /// each level above, a maximin subset of a quarter of the points below
+    /// (at least two): the cheap level maps the space, the truth calibrates it.
     fn initial_design(&self) -> Vec<Vec<f64>> {
         let mut rng = self.rng(INITIAL_STREAM);
         let d = self.space.continuous + usize::from(self.space.categorical());
@@ -250,7 +269,7 @@ impl BayesianOptimizer {
         let mut previous: Vec<usize> = (0..raw.len()).collect();
         let mut spent: f64 = points.len() as f64 * self.space.cost(0);
         for level in 1..self.space.levels() {
-            let want = (previous.len() / 2).max(2).min(previous.len());
+            let want = (previous.len() / 4).max(2).min(previous.len());
             let affordable = ((self.budget - spent) / self.space.cost(level)).floor().max(0.0) as usize;
             let subset = maximin_subset(&raw, &previous, want.min(affordable));
             spent += subset.len() as f64 * self.space.cost(level);

@@ -8,8 +8,9 @@ use serde::Serialize;
 
 use super::bayes::BayesianOptimizer;
 use super::driver::{Method, OptimizeError, Settings, optimize};
-use super::evaluation::{Evaluation, Record};
-use super::test_functions::{TestFunction, ZDT1_REFERENCE};
+use super::evaluation::{Evaluation, Record, Trace};
+use super::space::Space;
+use super::test_functions::{AtFidelity, MultiFidelityFunction, TestFunction, ZDT1_REFERENCE};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchRun {
@@ -132,6 +133,110 @@ pub fn iteration_cost(evaluations: usize, dim: usize, batch: usize) -> Iteration
         seconds: mean(&warm),
         max_seconds: warm.iter().copied().fold(0.0, f64::max),
         cold_seconds: mean(&cold),
+    }
+}
+
+/// Cost of one truth evaluation in the two-fidelity benchmark (the cheap level costs 1).
+pub const TRUTH_COST: f64 = 10.0;
+
+/// One seed of the two-fidelity benchmark.
+#[derive(Debug, Clone, Serialize)]
+pub struct MultiFidelityRun {
+    pub seed: u64,
+    /// Single-fidelity BO's regret after its budget of truth evaluations.
+    pub single_regret: f64,
+    /// Single-fidelity BO's cost (truth evaluations × 10).
+    pub single_cost: f64,
+    /// Cost at which multi-fidelity BO first matched `single_regret` (`None`: it did not within the same cost).
+    pub multi_cost_to_match: Option<f64>,
+    /// (cost / single_cost), `None` as above.
+    pub cost_ratio: Option<f64>,
+    /// Multi-fidelity BO's regret after the same total cost.
+    pub multi_regret: f64,
+    pub multi_truth_evaluations: usize,
+    pub multi_cheap_evaluations: usize,
+    /// Regret of the best truth evaluation against cumulative cost: [cost, regret].
+    pub single_history: Vec<[f64; 2]>,
+    pub multi_history: Vec<[f64; 2]>,
+}
+
+/// The two-fidelity benchmark (`catcher bench optimizer --function forrester-mf`).
+#[derive(Debug, Clone, Serialize)]
+pub struct MultiFidelityReport {
+    pub function: MultiFidelityFunction,
+    pub dim: usize,
+    /// Truth evaluations of single-fidelity BO; multi-fidelity BO gets the same cost.
+    pub budget: usize,
+    pub cost_ratio_cheap_to_truth: String,
+    pub optimum: f64,
+    /// Median over the seeds of (cost multi-fidelity BO needed to reach
+    /// single-fidelity BO's final regret) / (single-fidelity BO's cost); a
+    /// seed that never reached it counts as +∞ (JSON `null` if the median is).
+    pub median_cost_ratio: Option<f64>,
+    pub seeds_matched: usize,
+    pub runs: Vec<MultiFidelityRun>,
+}
+
+/// Regret of the best truth evaluation against cumulative cost.
+fn regret_by_cost(trace: &Trace, space: &Space, truth_cost: f64, optimum: f64) -> Vec<[f64; 2]> {
+    let mut cost = 0.0;
+    let mut best = f64::INFINITY;
+    trace
+        .0
+        .iter()
+        .map(|r| {
+            cost += if space.multi_fidelity() { space.cost_of(&r.x) } else { truth_cost };
+            if !r.screening && !r.evaluation.failed {
+                best = best.min(r.evaluation.objectives[0] - optimum);
+            }
+            [cost, best]
+        })
+        .collect()
+}
+
+/// One seed: single-fidelity BO with `budget` truth evaluations, then
+/// multi-fidelity BO with the same total cost.
+pub fn bench_multi_fidelity_seed(function: MultiFidelityFunction, seed: u64, budget: usize) -> Result<MultiFidelityRun, OptimizeError> {
+    let d = function.dim();
+    let single_space = Space::continuous(d);
+    let truth = AtFidelity { function, space: Space { continuous: d, choices: vec![], costs: vec![TRUTH_COST] } };
+    let settings = |space: Space, budget: usize| Settings { method: Method::Bo, space, objectives: 1, budget, batch: 1, initial: None, seed, reference: None };
+    let single = optimize(truth, &settings(single_space.clone(), budget), |_| {})?;
+    let single_history = regret_by_cost(&single, &single_space, TRUTH_COST, function.optimum());
+    let single_regret = single_history.last().map_or(f64::INFINITY, |h| h[1]);
+    let single_cost = budget as f64 * TRUTH_COST;
+    let space = Space { continuous: d, choices: vec![], costs: vec![1.0, TRUTH_COST] };
+    let multi = optimize(AtFidelity { function, space: space.clone() }, &settings(space.clone(), single_cost as usize), |_| {})?;
+    let multi_history = regret_by_cost(&multi, &space, TRUTH_COST, function.optimum());
+    let multi_cost_to_match = multi_history.iter().find(|h| h[1] <= single_regret).map(|h| h[0]);
+    let truth_evals = multi.0.iter().filter(|r| !r.screening).count();
+    Ok(MultiFidelityRun {
+        seed,
+        single_regret,
+        single_cost,
+        multi_cost_to_match,
+        cost_ratio: multi_cost_to_match.map(|c| c / single_cost),
+        multi_regret: multi_history.last().map_or(f64::INFINITY, |h| h[1]),
+        multi_truth_evaluations: truth_evals,
+        multi_cheap_evaluations: multi.len() - truth_evals,
+        single_history,
+        multi_history,
+    })
+}
+
+/// Collects seeds into the report.
+pub fn multi_fidelity_report(function: MultiFidelityFunction, budget: usize, runs: Vec<MultiFidelityRun>) -> MultiFidelityReport {
+    let ratios: Vec<f64> = runs.iter().map(|r| r.cost_ratio.unwrap_or(f64::INFINITY)).collect();
+    let m = median(&ratios);
+    MultiFidelityReport {
+        function,
+        dim: function.dim(),
+        budget,
+        cost_ratio_cheap_to_truth: format!("1:{TRUTH_COST}"),
+        optimum: function.optimum(),
+        median_cost_ratio: m.is_finite().then_some(m),
+        seeds_matched: runs.iter().filter(|r| r.cost_ratio.is_some()).count(),
+        runs,
     }
 }
 

@@ -33,8 +33,19 @@ struct Level {
     data: LevelData,
     /// ρ_l (1 for level 0, unused).
     rho: f64,
-    /// GP of f_0 (level 0) or of δ_l.
+    /// GP of f_0 (level 0) or of δ_l less its trend.
     gp: GaussianProcess,
+    /// δ_l's linear trend β₀ + Σ β_j x_j over the continuous inputs (empty: none).
+    trend: Vec<f64>,
+}
+
+impl Level {
+    fn trend_at(&self, x: &[f64]) -> f64 {
+        match self.trend.split_first() {
+            Some((b0, b)) => b0 + b.iter().zip(x).map(|(b, x)| b * x).sum::<f64>(),
+            None => 0.0,
+        }
+    }
 }
 
 /// The fitted chain of levels.
@@ -58,20 +69,51 @@ impl MultiFidelityGp {
             let warm_l = warm.get(l).and_then(Option::as_ref);
             let level = if l == 0 {
                 let gp = GaussianProcess::fit_mixed(d.x.clone(), &d.y, categorical, options, warm_l, rng)?;
-                Level { data: d, rho: 1.0, gp }
+                Level { data: d, rho: 1.0, gp, trend: Vec::new() }
             } else {
                 let below = Self { levels: levels.clone() };
                 let m: Vec<f64> = d.x.iter().map(|x| below.predict(x).mean).collect();
-                let rho0 = least_squares_slope(&m, &d.y);
-                let fit_at = |rho: f64, warm: Option<&Hyperparameters>, rng: &mut ChaCha8Rng| {
-                    let r: Vec<f64> = d.y.iter().zip(&m).map(|(y, m)| y - rho * m).collect();
-                    GaussianProcess::fit_mixed(d.x.clone(), &r, categorical, options, warm, rng)
-                };
-                let first = fit_at(rho0, warm_l, rng)?;
-                let hyper = first.hyperparameters().clone();
-                let rho = profile_rho(&d, &m, &hyper, rho0);
-                let gp = if rho == rho0 { first } else { fit_at(rho, Some(&hyper), rng)? };
-                Level { data: d, rho, gp }
+                let n_cont = d.x.first().map_or(0, |x| x.len() - usize::from(categorical));
+                if let Some(beta) = (d.y.len() > n_cont + 2).then(|| trend_regression(&d, &m, n_cont)).flatten() {
+                    // Enough points: ρ and a linear trend of δ by least squares on
+                    // [μ_{l−1}(x), 1, x] (universal co-kriging, Le Gratiet 2013),
+                    // so a cheap level off by a slope and an offset is recognised
+                    // from a handful of truth points; δ's GP models what is left.
+                    let rho = beta[0];
+                    let trend = beta[1..].to_vec();
+                    let probe = Level { data: LevelData::default(), rho, gp: levels[0].gp.clone(), trend: trend.clone() };
+                    let r: Vec<f64> = d.y.iter().zip(&m).zip(&d.x).map(|((y, m), x)| y - rho * m - probe.trend_at(x)).collect();
+                    let gp = GaussianProcess::fit_mixed(d.x.clone(), &r, categorical, options, warm_l, rng)?;
+                    Level { data: d, rho, gp, trend }
+                } else {
+                    let rho0 = least_squares_slope(&m, &d.y);
+                    let fit_at = |rho: f64, warm: Option<&Hyperparameters>, options: FitOptions, rng: &mut ChaCha8Rng| {
+                        let r: Vec<f64> = d.y.iter().zip(&m).map(|(y, m)| y - rho * m).collect();
+                        GaussianProcess::fit_mixed(d.x.clone(), &r, categorical, options, warm, rng)
+                    };
+                    // Too few points for a trend: ρ by the likelihood of a full δ
+                    // fit at each of 13 values about the least-squares slope, then
+                    // refined by the profile likelihood under the best fit's
+                    // hyperparameters.
+                    let w = 4.0 * rho0.abs().max(1.0);
+                    let mut best: Option<(f64, f64, GaussianProcess)> = None;
+                    let mut warm = warm_l.cloned();
+                    for i in 0..=12 {
+                        let rho = rho0 - w + 2.0 * w * i as f64 / 12.0;
+                        let quick = FitOptions { restarts: options.restarts.min(2), warm_restarts: 1, ..options };
+                        let Ok(gp) = fit_at(rho, warm.as_ref(), quick, rng) else { continue };
+                        let score = gp.ln_marginal_likelihood() - d.y.len() as f64 * gp.output_scale().ln();
+                        warm = Some(gp.hyperparameters().clone());
+                        if best.as_ref().is_none_or(|b| score > b.0) {
+                            best = Some((score, rho, gp));
+                        }
+                    }
+                    let (_, rho_grid, gp_grid) = best.ok_or(GpError::NotPositiveDefinite)?;
+                    let hyper = gp_grid.hyperparameters().clone();
+                    let rho = profile_rho(&d, &m, &hyper, rho_grid, w / 6.0);
+                    let gp = if rho == rho_grid { gp_grid } else { fit_at(rho, Some(&hyper), options, rng)? };
+                    Level { data: d, rho, gp, trend: Vec::new() }
+                }
             };
             levels.push(level);
         }
@@ -85,7 +127,7 @@ impl MultiFidelityGp {
     pub fn single(gp: GaussianProcess) -> Self {
         let (x, y) = gp.data();
         let data = LevelData { x: x.to_vec(), y: y.to_vec() };
-        Self { levels: vec![Level { data, rho: 1.0, gp }] }
+        Self { levels: vec![Level { data, rho: 1.0, gp, trend: Vec::new() }] }
     }
 
     pub fn n_levels(&self) -> usize {
@@ -111,7 +153,7 @@ impl MultiFidelityGp {
         let mut p = self.levels[0].gp.predict(x);
         for lv in &self.levels[1..=level] {
             let d = lv.gp.predict(x);
-            p = Prediction { mean: lv.rho * p.mean + d.mean, variance: lv.rho * lv.rho * p.variance + d.variance };
+            p = Prediction { mean: lv.rho * p.mean + d.mean + lv.trend_at(x), variance: lv.rho * lv.rho * p.variance + d.variance };
         }
         p
     }
@@ -130,6 +172,15 @@ impl MultiFidelityGp {
             return 0.0;
         }
         (gain.abs() * low.variance.max(0.0).sqrt() / truth.variance.sqrt()).clamp(0.0, 1.0)
+    }
+
+    /// Standard deviation of level `level`'s data (1 where it does not vary).
+    pub fn spread(&self, level: usize) -> f64 {
+        let y = &self.levels[level].data.y;
+        let n = y.len().max(1) as f64;
+        let mean = y.iter().sum::<f64>() / n;
+        let sd = (y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+        if sd > 0.0 { sd } else { 1.0 }
     }
 
     /// Scale of the truth level's data, for floors of predictive deviations.
@@ -151,13 +202,32 @@ impl MultiFidelityGp {
             } else {
                 let below = Self { levels: levels[..l].to_vec() };
                 let lv = &levels[l];
-                lv.data.y.iter().zip(&lv.data.x).map(|(y, x)| y - lv.rho * below.predict(x).mean).collect()
+                lv.data.y.iter().zip(&lv.data.x).map(|(y, x)| y - lv.rho * below.predict(x).mean - lv.trend_at(x)).collect()
             };
             let gp = levels[l].gp.conditioned(levels[l].data.x.clone(), &residual)?;
             levels[l].gp = gp;
         }
         Ok(Self { levels })
     }
+}
+
+/// Least-squares [ρ, β₀, β₁ … β_d] of y ≈ ρ m + β₀ + Σ β_j x_j; `None` if
+/// the basis is rank-deficient (e.g. the truth points on a line).
+fn trend_regression(d: &LevelData, m: &[f64], n_cont: usize) -> Option<Vec<f64>> {
+    let n = d.y.len();
+    let p = n_cont + 2;
+    let h = nalgebra::DMatrix::from_fn(n, p, |i, j| match j {
+        0 => m[i],
+        1 => 1.0,
+        _ => d.x[i][j - 2],
+    });
+    let svd = h.clone().svd(true, true);
+    let s = &svd.singular_values;
+    if s.min() <= 1e-9 * s.max() {
+        return None;
+    }
+    let beta = svd.solve(&nalgebra::DVector::from_column_slice(&d.y), 1e-12).ok()?;
+    Some(beta.iter().copied().collect())
 }
 
 /// Slope of the least-squares line of y on m; 1 where m does not vary.
@@ -173,13 +243,10 @@ fn least_squares_slope(m: &[f64], y: &[f64]) -> f64 {
 }
 
 /// ρ maximising the likelihood of y − ρ m under δ's hyperparameters, by
-/// golden section on [ρ0 − w, ρ0 + w], w = 2 max(|ρ0|, ½). The likelihood
-/// includes the Jacobian −n ln s of the residuals' standardisation, so
-/// different ρ are compared in the same units.
-fn profile_rho(d: &LevelData, m: &[f64], hyper: &Hyperparameters, rho0: f64) -> f64 {
-    if d.y.len() < 3 {
-        return rho0;
-    }
+/// golden section on [ρ0 − w, ρ0 + w]. The likelihood includes the Jacobian
+/// −n ln s of the residuals' standardisation, so different ρ are compared in
+/// the same units.
+fn profile_rho(d: &LevelData, m: &[f64], hyper: &Hyperparameters, rho0: f64, w: f64) -> f64 {
     let score = |rho: f64| -> f64 {
         let r: Vec<f64> = d.y.iter().zip(m).map(|(y, m)| y - rho * m).collect();
         match GaussianProcess::new(d.x.clone(), &r, hyper.clone()) {
@@ -187,12 +254,11 @@ fn profile_rho(d: &LevelData, m: &[f64], hyper: &Hyperparameters, rho0: f64) -> 
             Err(_) => f64::NEG_INFINITY,
         }
     };
-    let w = 2.0 * rho0.abs().max(0.5);
     let (mut a, mut b) = (rho0 - w, rho0 + w);
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut c, mut e) = (b - g * (b - a), a + g * (b - a));
     let (mut fc, mut fe) = (score(c), score(e));
-    for _ in 0..40 {
+    for _ in 0..30 {
         if fc > fe {
             b = e;
             e = c;
@@ -208,7 +274,7 @@ fn profile_rho(d: &LevelData, m: &[f64], hyper: &Hyperparameters, rho0: f64) -> 
         }
     }
     let best = 0.5 * (a + b);
-    if score(best) >= score(rho0) { best } else { rho0 }
+    if score(best) > score(rho0) { best } else { rho0 }
 }
 
 #[cfg(test)]

@@ -135,3 +135,101 @@ mod tests {
         assert_eq!(z.objectives, vec![0.25, 0.5]);
     }
 }
+
+/// Two-fidelity test problems: the truth and a cheap, biased version of it,
+/// published as a pair, with a cost ratio of 1 : 10 in the benchmark.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MultiFidelityFunction {
+    /// Forrester, Sóbester & Keane (2007; *Engineering design via surrogate
+    /// modelling*, 2008, §8.5): f(x) = (6x − 2)² sin(12x − 4) on [0, 1],
+    /// cheap f_L = 0.5 f + 10(x − 0.5) − 5; minimum −6.020740 at x = 0.757249.
+    ForresterMf,
+    /// Branin–Hoo as the truth, with the low fidelity of Perdikaris et al.
+    /// (2017, Proc. R. Soc. A 473: 20160751), their "medium" level:
+    /// f_L(x) = 10 √f(x − 2) + 2(x₁ − 0.5) − 3(3x₂ − 1) − 1 (a non-linear
+    /// transform of the truth, the harder case for autoregressive co-kriging).
+    BraninMf,
+}
+
+impl MultiFidelityFunction {
+    pub const NAMES: [&'static str; 2] = ["forrester-mf", "branin-mf"];
+
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "forrester-mf" => Some(Self::ForresterMf),
+            "branin-mf" => Some(Self::BraninMf),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
+    pub fn dim(self) -> usize {
+        match self {
+            Self::ForresterMf => 1,
+            Self::BraninMf => 2,
+        }
+    }
+
+    /// The truth's minimum.
+    pub fn optimum(self) -> f64 {
+        match self {
+            Self::ForresterMf => -6.020740,
+            Self::BraninMf => 0.397887,
+        }
+    }
+
+    /// The value at unit-box point `u`, level 0 (cheap) or 1 (truth).
+    pub fn value(self, u: &[f64], level: usize) -> f64 {
+        match self {
+            Self::ForresterMf => {
+                let x = u[0];
+                let f = (6.0 * x - 2.0).powi(2) * (12.0 * x - 4.0).sin();
+                if level >= 1 { f } else { 0.5 * f + 10.0 * (x - 0.5) - 5.0 }
+            }
+            Self::BraninMf => {
+                let (x1, x2) = (-5.0 + 15.0 * u[0], 15.0 * u[1]);
+                if level >= 1 { branin(x1, x2) } else { 10.0 * branin(x1 - 2.0, x2 - 2.0).sqrt() + 2.0 * (x1 - 0.5) - 3.0 * (3.0 * x2 - 1.0) - 1.0 }
+            }
+        }
+    }
+}
+
+/// A two-fidelity function as the optimiser's problem over its space.
+pub struct AtFidelity {
+    pub function: MultiFidelityFunction,
+    pub space: super::space::Space,
+}
+
+impl CostFunction for AtFidelity {
+    type Param = Vec<f64>;
+    type Output = Evaluation;
+    fn cost(&self, x: &Vec<f64>) -> Result<Evaluation, Error> {
+        let p = self.space.decode(x);
+        let level = usize::from(p.level == self.space.top());
+        Ok(Evaluation::new(vec![self.function.value(&p.u, level)], vec![]))
+    }
+}
+
+#[cfg(test)]
+mod multi_fidelity_tests {
+    use super::*;
+
+    #[test]
+    fn published_optima_and_low_fidelity_forms() {
+        let f = MultiFidelityFunction::ForresterMf;
+        assert!((f.value(&[0.757249], 1) - f.optimum()).abs() < 1e-5);
+        // f_L = 0.5 f + 10 (x − 0.5) − 5: at x = 0.5, f_L = 0.5 f − 5.
+        assert!((f.value(&[0.5], 0) - (0.5 * f.value(&[0.5], 1) - 5.0)).abs() < 1e-12);
+        let b = MultiFidelityFunction::BraninMf;
+        let u = [(std::f64::consts::PI + 5.0) / 15.0, 2.275 / 15.0];
+        assert!((b.value(&u, 1) - b.optimum()).abs() < 1e-5);
+        // At (x₁, x₂) = (2, 2): f(0, 0) = 55.6021…, f_L = 10√55.6021 + 3 − 15 − 1.
+        let u = [7.0 / 15.0, 2.0 / 15.0];
+        assert!((b.value(&u, 0) - (10.0 * branin(0.0, 0.0).sqrt() + 3.0 - 15.0 - 1.0)).abs() < 1e-12);
+        assert!((branin(0.0, 0.0) - 55.602113).abs() < 1e-5);
+    }
+}
