@@ -25,7 +25,7 @@ fn stored(db: &Path, name: &str) -> Vec<(Vec<f64>, bool, Option<f64>)> {
     let (goals, limits) = (spec.goals().unwrap(), spec.limits().unwrap());
     designs(&runs, spec.aggregate.robust, &Senses::new(&goals, &limits), &limits)
         .into_iter()
-        .map(|d| (d.parameters.0.iter().map(|p| p.1).collect(), d.feasible, d.metrics.get(goals[0].metric)))
+        .map(|d| (d.parameters.0.iter().map(|p| p.1.as_number().unwrap()).collect(), d.feasible, d.metrics.get(goals[0].metric)))
         .collect()
 }
 

@@ -58,15 +58,20 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     };
     let (_, resolved) = catcher::study::optimizer::resolve(&study, &options)?;
     let goal = study.spec.goals()?[0];
+    let levels: Vec<String> = study.spec.fidelity.iter().map(|f| format!("{} (cost {})", f.name, f.cost)).collect();
+    let budget = if levels.is_empty() {
+        format!("budget {} designs × {} runs", resolved.budget, study.plan.samples.len())
+    } else {
+        format!("budget {} cost units over fidelities {} (the last is the truth), × {} runs", resolved.budget, levels.join(", "), study.plan.samples.len())
+    };
     println!(
-        "optimising {name}: {} over {} design variable(s), budget {} designs × {} runs, batch {}, seed {}",
+        "optimising {name}: {} over {} design variable(s), {budget}, batch {}, seed {}",
         resolved.method,
         study.spec.design.len(),
-        resolved.budget,
-        study.plan.samples.len(),
         resolved.batch,
         resolved.seed
     );
+    let multi_fidelity = !levels.is_empty();
     let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
     bar.set_style(ProgressStyle::with_template("  batch [{bar:30}] {pos}/{len} runs {elapsed}").expect("valid template").progress_chars("=> "));
     let quiet = a.quiet;
@@ -80,7 +85,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             if !quiet {
                 let best = r.best.map_or("none feasible yet".to_string(), |b| format!("best feasible {unit} {b:.4}"));
                 let hv = r.hypervolume.map_or(String::new(), |h| format!(", hypervolume {h:.4}"));
-                let line = format!("  iteration {:>3}: {}/{} evaluations, {} feasible, {best}{hv}", r.iteration, r.evaluations, r.budget, r.feasible);
+                let line = if multi_fidelity {
+                    format!("  iteration {:>3}: {} evaluations, cost {:.1}/{}, {} feasible at the truth, {best}{hv}", r.iteration, r.evaluations, r.cost, r.budget, r.feasible)
+                } else {
+                    format!("  iteration {:>3}: {}/{} evaluations, {} feasible, {best}{hv}", r.iteration, r.evaluations, r.budget, r.feasible)
+                };
                 if bar.is_hidden() { println!("{line}") } else { bar.println(line) }
             }
         }

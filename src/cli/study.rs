@@ -1,5 +1,6 @@
 //! `catcher study run|list|show|delete`, `catcher pareto`, `catcher map`.
 
+use catcher::study::expand::{Assignment, Value};
 use std::path::PathBuf;
 
 use anyhow::Context;
@@ -56,6 +57,9 @@ pub enum StudyCommand {
         top: usize,
         #[arg(long)]
         json: bool,
+        /// Fidelity level to show in a multi-fidelity study (default: the truth; `all`: every level).
+        #[arg(long)]
+        fidelity: Option<String>,
     },
     /// Run one slice of a study's runs into its own store (a Slurm array task).
     Shard(super::scale_out::ShardArgs),
@@ -82,7 +86,7 @@ fn fmt(v: Option<f64>) -> String {
 }
 
 pub(super) fn print_designs(l: &StudyView, top: usize) {
-    let params: Vec<String> = l.designs.first().map_or(vec![], |d| d.parameters.0.iter().map(|p| p.0.clone()).collect());
+    let params = Assignment::union_keys(l.designs.iter().map(|d| &d.parameters));
     let mut shown: Vec<Metric> = l.spec.goals().unwrap_or_default().iter().map(|g| g.metric).collect();
     for c in l.spec.limits().unwrap_or_default() {
         if !shown.contains(&c.metric) {
@@ -100,7 +104,11 @@ pub(super) fn print_designs(l: &StudyView, top: usize) {
     println!("  {}", header.join("  "));
     for d in l.best_first().into_iter().take(top) {
         let mut row = vec![format!("{:>6}", d.design_index)];
-        row.extend(d.parameters.0.iter().map(|p| fmt(Some(p.1))));
+        row.extend(params.iter().map(|p| match d.parameters.value(p) {
+            Some(Value::Number(v)) => fmt(Some(*v)),
+            Some(Value::Choice(c)) => c.clone(),
+            None => "–".into(),
+        }));
         row.extend(shown.iter().map(|&m| fmt(d.metrics.get(m))));
         row.push(if d.feasible { "yes".into() } else { format!("no: {}", d.violations.join("; ")) });
         println!("  {}", row.join("  "));
@@ -189,8 +197,9 @@ pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {
             }
             Ok(())
         }
-        StudyCommand::Show { name, db, top, json } => {
-            let l = load(&db.db, &name)?;
+        StudyCommand::Show { name, db, top, json, fidelity } => {
+            let mut l = load(&db.db, &name)?;
+            l.select_fidelity(fidelity.as_deref())?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&l.show_json(top))?);
                 return Ok(());
@@ -239,10 +248,14 @@ pub struct ParetoArgs {
     /// Also write pareto.svg and pareto.png into this directory.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Fidelity level in a multi-fidelity study (default: the truth; `all`: every level).
+    #[arg(long)]
+    pub fidelity: Option<String>,
 }
 
 pub fn pareto(a: ParetoArgs) -> anyhow::Result<()> {
-    let l = load(&a.db.db, &a.name)?;
+    let mut l = load(&a.db.db, &a.name)?;
+    l.select_fidelity(a.fidelity.as_deref())?;
     let p = l.pareto(a.x.as_deref(), a.y.as_deref(), ["--x", "--y"])?;
     let (x, y) = (p.x, p.y);
     if let Some(dir) = &a.plot {
@@ -256,7 +269,7 @@ pub fn pareto(a: ParetoArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let shown: Vec<_> = p.entries.iter().filter(|e| a.all || e.on_front).collect();
-    let params: Vec<String> = l.designs.first().map_or(vec![], |d| d.parameters.0.iter().map(|p| p.0.clone()).collect());
+    let params = Assignment::union_keys(l.designs.iter().map(|d| &d.parameters));
     let sep = if a.csv { "," } else { "  " };
     let mut header = vec!["design".to_string()];
     header.extend(params.iter().cloned());
@@ -264,7 +277,7 @@ pub fn pareto(a: ParetoArgs) -> anyhow::Result<()> {
     println!("{}", header.join(sep));
     for e in shown {
         let mut row = vec![e.design.design_index.to_string()];
-        row.extend(e.design.parameters.0.iter().map(|p| format!("{}", p.1)));
+        row.extend(params.iter().map(|p| e.design.parameters.value(p).map_or(String::new(), |v| v.to_string())));
         row.extend([
             e.x.map_or(String::new(), |v| format!("{v}")),
             e.y.map_or(String::new(), |v| format!("{v}")),
@@ -292,10 +305,14 @@ pub struct MapArgs {
     /// Output directory.
     #[arg(long, default_value = "map")]
     pub out: PathBuf,
+    /// Fidelity level in a multi-fidelity study (default: the truth; `all`: every level).
+    #[arg(long)]
+    pub fidelity: Option<String>,
 }
 
 pub fn map(a: MapArgs) -> anyhow::Result<()> {
-    let l = load(&a.db.db, &a.name)?;
+    let mut l = load(&a.db.db, &a.name)?;
+    l.select_fidelity(a.fidelity.as_deref())?;
     let grid = l.map(&a.x, &a.y)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
     let fields = l.map_fields(&grid);

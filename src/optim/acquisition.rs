@@ -64,8 +64,10 @@ impl Surrogates {
 /// Maximises `f` (of the optimiser's vector) over a mixed space: for each
 /// choice and each of the `levels` allowed, [`maximise`] over the choice's
 /// active variables (the others at the centre), anchors of the same choice
-/// projected onto them; the best of all wins.
-pub fn maximise_mixed(f: &dyn Fn(&[f64]) -> f64, space: &Space, levels: &[usize], anchors: &[Vec<f64>], rng: &mut impl Rng) -> Vec<f64> {
+/// projected onto them; the best of all wins. A choice whose best point is
+/// one of `taken` (surrogate inputs, e.g. a choice without continuous
+/// variables already evaluated) is passed over while another remains.
+pub fn maximise_mixed(f: &dyn Fn(&[f64]) -> f64, space: &Space, levels: &[usize], anchors: &[Vec<f64>], taken: &[Vec<f64>], rng: &mut impl Rng) -> Vec<f64> {
     let choices: Vec<Option<usize>> = if space.categorical() { (0..space.choices.len()).map(Some).collect() } else { vec![None] };
     let mut best: Option<(f64, Vec<f64>)> = None;
     for &choice in &choices {
@@ -85,7 +87,9 @@ pub fn maximise_mixed(f: &dyn Fn(&[f64]) -> f64, space: &Space, levels: &[usize]
                 .collect();
             let x = if dims.is_empty() { embed(&[]) } else { embed(&maximise(&|v: &[f64]| f(&embed(v)), dims.len(), &own, rng)) };
             let v = f(&x);
-            let v = if v.is_nan() { f64::NEG_INFINITY } else { v };
+            let s = space.surrogate_input(&x);
+            let repeat = taken.iter().any(|t| t.len() == s.len() && t.iter().zip(&s).all(|(a, b)| (a - b).abs() < 1e-9));
+            let v = if v.is_nan() { f64::NEG_INFINITY } else if repeat { f64::MIN } else { v };
             if best.as_ref().is_none_or(|(b, _)| v > *b) {
                 best = Some((v, x));
             }

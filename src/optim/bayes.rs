@@ -90,13 +90,12 @@ impl BayesianOptimizer {
         (2 * dim + 2).max(4)
     }
 
-    /// The default initial design of a space: 2d + 2 points (a categorical
-    /// variable counting as one input, and at least one point per choice);
-    /// twice that at the cheapest level of a multi-fidelity space.
+    /// The default initial design of a space: 2d + 2 points at the cheapest
+    /// level (a categorical variable counting as one input, and at least one
+    /// point per choice).
     pub fn default_initial_for(space: &Space) -> usize {
         let d = space.continuous + usize::from(space.categorical());
-        let n = Self::default_initial(d).max(space.choices.len());
-        if space.multi_fidelity() { 2 * n } else { n }
+        Self::default_initial(d).max(space.choices.len())
     }
 
     /// Starts from evaluations already made (for timing a proposal at a given data size).
@@ -198,8 +197,7 @@ impl BayesianOptimizer {
         let mut single: Option<MultiFidelityGp> = None;
         let mut budget_left = self.remaining();
         for _ in 0..k {
-            let affordable: Vec<usize> = (0..self.space.levels()).filter(|&l| self.space.cost(l) <= budget_left).collect();
-            if affordable.is_empty() {
+            if budget_left < self.space.cost(0) {
                 break;
             }
             let targets = if n_obj == 1 { ok.iter().map(|r| r.evaluation.objectives[0]).collect() } else { parego(&ok, &mut rng) };
@@ -226,18 +224,23 @@ impl BayesianOptimizer {
             let mut order: Vec<usize> = (0..ok.len()).filter(|&i| feasible[i]).collect();
             order.sort_by(|&a, &b| targets[a].total_cmp(&targets[b]));
             let anchors: Vec<Vec<f64>> = order.iter().take(3).map(|&i| ok[i].x.clone()).chain(chosen.iter().map(|c| c.0.clone())).collect();
-            let x = maximise_mixed(&|x: &[f64]| surrogates.ln_acquisition(x), &self.space, &[top], &anchors, &mut rng);
+            // Points already evaluated or chosen (a choice without continuous
+            // variables has a single point): a deterministic drop is not rerun.
+            let taken: Vec<Vec<f64>> = records.iter().map(|r| self.space.surrogate_input(&r.x)).chain(chosen.iter().map(|c| self.space.surrogate_input(&c.0))).collect();
+            let x = maximise_mixed(&|x: &[f64]| surrogates.ln_acquisition(x), &self.space, &[top], &anchors, &taken, &mut rng);
             debug_assert_eq!(x.len(), width);
             let s = self.space.surrogate_input(&x);
-            let screen = affordable.iter().copied().filter(|&l| l < top && l < surrogates.objective.n_levels()).find(|&l| {
+            // The level does not depend on the budget left, so a run with a
+            // larger budget proposes the same points first (resume by replay);
+            // a point the budget cannot pay for ends the run instead.
+            let screen = (0..top.min(surrogates.objective.n_levels())).find(|&l| {
                 let gamma = SCREEN_FRACTION * (self.space.cost(l) / self.space.cost(top)).sqrt() * surrogates.objective.spread(l);
                 surrogates.objective.predict_level(&s, l).std_dev() > gamma
             });
-            let level = match screen {
-                Some(l) => l,
-                None if affordable.contains(&top) => top,
-                None => affordable[affordable.len() - 1],
-            };
+            let level = screen.unwrap_or(top);
+            if self.space.cost(level) > budget_left {
+                break;
+            }
             let x = self.space.at_level(&x, level);
             budget_left -= self.space.cost(level);
             chosen.push((x, level));

@@ -129,7 +129,7 @@ impl Reporter {
             cost: trace.0.iter().map(|r| self.space.cost_of(&r.x)).sum(),
             budget: self.budget,
             best: trace.best_history().last().copied().flatten(),
-            feasible: trace.0.iter().filter(|r| r.evaluation.feasible()).count(),
+            feasible: trace.0.iter().filter(|r| !r.screening && r.evaluation.feasible()).count(),
             hypervolume: self.reference.map(|r| trace.hypervolume(r)),
         };
         drop(trace);

@@ -68,8 +68,12 @@ fn grid_chart(
         .x_label_area_size(45)
         .y_label_area_size(90)
         .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)?;
-    let xs = grid.x_values.clone();
-    let ys = grid.y_values.clone();
+    // Tick labels: the values, or a categorical axis's choices.
+    let label = |values: &[f64], labels: &[String]| -> Vec<String> {
+        values.iter().map(|&v| if labels.is_empty() { short(v) } else { labels.get(v as usize).cloned().unwrap_or_default() }).collect()
+    };
+    let xs = label(&grid.x_values, &grid.x_labels);
+    let ys = label(&grid.y_values, &grid.y_labels);
     chart
         .configure_mesh()
         .disable_mesh()
@@ -77,11 +81,11 @@ fn grid_chart(
         .y_labels(ny * 2 + 1)
         .x_label_formatter(&|v| {
             let i = (*v - 0.5).round();
-            if (v - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < xs.len() { short(xs[i as usize]) } else { String::new() }
+            if (v - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < xs.len() { xs[i as usize].clone() } else { String::new() }
         })
         .y_label_formatter(&|v| {
             let i = (*v - 0.5).round();
-            if (v - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < ys.len() { short(ys[i as usize]) } else { String::new() }
+            if (v - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < ys.len() { ys[i as usize].clone() } else { String::new() }
         })
         .x_desc(grid.x_param.as_str())
         .y_desc(grid.y_param.as_str())
@@ -201,6 +205,22 @@ pub fn write_pareto_plot(dir: &Path, study: &str, entries: &[ParetoEntry], x: Me
         .draw_series(front.iter().map(|&p| Circle::new(p, 6, RGBColor(30, 140, 40).filled())))?
         .label("Pareto front")
         .legend(|(x, y)| Circle::new((x + 8, y), 6, RGBColor(30, 140, 40).filled()));
+    // A categorical design variable (the damper type): a coloured ring per choice.
+    let categorical = entries.iter().flat_map(|e| &e.design.parameters.0).find(|(p, v)| p != crate::study::expand::FIDELITY_KEY && v.as_choice().is_some()).map(|(p, _)| p.clone());
+    if let Some(path) = categorical {
+        let mut choices: Vec<String> = entries.iter().filter_map(|e| e.design.parameters.choice(&path).map(str::to_string)).collect();
+        choices.dedup();
+        choices.sort();
+        choices.dedup();
+        for (k, c) in choices.iter().enumerate() {
+            let color = Palette99::pick(k).to_rgba();
+            let at: Vec<(f64, f64)> = entries.iter().filter(|e| e.design.parameters.choice(&path) == Some(c.as_str())).filter_map(place).collect();
+            chart
+                .draw_series(at.iter().map(|&p| Circle::new(p, 9, color.stroke_width(2))))?
+                .label(format!("{path} = {c}"))
+                .legend(move |(x, y)| Circle::new((x + 8, y), 6, color.stroke_width(2)));
+        }
+    }
     chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
     root.present()?;
     save_both(&path)

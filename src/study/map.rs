@@ -30,12 +30,29 @@ pub struct MapGrid {
     pub y_param: String,
     pub x_values: Vec<f64>,
     pub y_values: Vec<f64>,
+    /// For a categorical axis (the damper type), the choice at each value 0, 1, …; empty otherwise.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub x_labels: Vec<String>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub y_labels: Vec<String>,
     /// Row-major: `cells[iy * x_values.len() + ix]`; `None` where no run has both values.
     pub cells: Vec<Option<MapCell>>,
 }
 
-fn value(run: &RunRow, path: &str) -> Option<f64> {
+/// A run's value of `path`; a choice (the damper type) is its index in `labels`.
+fn value(run: &RunRow, path: &str, labels: &[String]) -> Option<f64> {
+    if let Some(c) = run.design.choice(path) {
+        return labels.iter().position(|l| l == c).map(|i| i as f64);
+    }
     run.design.get(path).or_else(|| run.sample.get(path))
+}
+
+/// The sorted choices of `path` among the runs (empty for a numeric parameter).
+fn choice_labels(runs: &[RunRow], path: &str) -> Vec<String> {
+    let mut v: Vec<String> = runs.iter().filter_map(|r| r.design.choice(path).map(str::to_string)).collect();
+    v.sort();
+    v.dedup();
+    v
 }
 
 fn sorted_unique(mut v: Vec<f64>) -> Vec<f64> {
@@ -54,7 +71,7 @@ pub fn build_map(
     senses: &Senses,
     limits: &[Limit],
 ) -> Result<MapGrid, StudyError> {
-    let params: Vec<String> = runs.first().map_or(vec![], |r| r.design.0.iter().chain(&r.sample.0).map(|p| p.0.clone()).collect());
+    let params = crate::study::expand::Assignment::union_keys(runs.iter().flat_map(|r| [&r.design, &r.sample]));
     for p in [x, y] {
         if !params.iter().any(|q| q == p) {
             return Err(StudyError::Query(format!(
@@ -66,12 +83,13 @@ pub fn build_map(
     if x == y {
         return Err(StudyError::Query("--x and --y must be different parameters".into()));
     }
-    let xs = sorted_unique(runs.iter().filter_map(|r| value(r, x)).collect());
-    let ys = sorted_unique(runs.iter().filter_map(|r| value(r, y)).collect());
+    let (x_labels, y_labels) = (choice_labels(runs, x), choice_labels(runs, y));
+    let xs = sorted_unique(runs.iter().filter_map(|r| value(r, x, &x_labels)).collect());
+    let ys = sorted_unique(runs.iter().filter_map(|r| value(r, y, &y_labels)).collect());
     let index = |vals: &[f64], v: f64| vals.iter().position(|&u| (u - v).abs() <= 1e-12 * u.abs().max(v.abs()));
     let mut groups: Vec<Vec<&RunRow>> = vec![Vec::new(); xs.len() * ys.len()];
     for r in runs {
-        if let (Some(ix), Some(iy)) = (value(r, x).and_then(|v| index(&xs, v)), value(r, y).and_then(|v| index(&ys, v))) {
+        if let (Some(ix), Some(iy)) = (value(r, x, &x_labels).and_then(|v| index(&xs, v)), value(r, y, &y_labels).and_then(|v| index(&ys, v))) {
             groups[iy * xs.len() + ix].push(r);
         }
     }
@@ -101,5 +119,5 @@ pub fn build_map(
             })
         })
         .collect();
-    Ok(MapGrid { study: study.to_string(), x_param: x.into(), y_param: y.into(), x_values: xs, y_values: ys, cells })
+    Ok(MapGrid { study: study.to_string(), x_param: x.into(), y_param: y.into(), x_values: xs, y_values: ys, x_labels, y_labels, cells })
 }

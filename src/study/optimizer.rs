@@ -26,7 +26,7 @@ use sha2::{Digest, Sha256};
 
 use super::aggregate::{DesignResult, Senses, designs};
 use super::error::StudyError;
-use super::expand::{Assignment, from_unit_box};
+use super::expand::{Assignment, from_search_point};
 use super::metrics::Metric;
 use super::runner::{Cancel, LoadedStudy, execute};
 use super::spec::{Goal, Limit, Sense};
@@ -68,6 +68,8 @@ pub struct Resolved {
 pub struct IterationReport {
     pub iteration: u64,
     pub evaluations: usize,
+    /// Cost spent (evaluations at a single fidelity).
+    pub cost: f64,
     pub budget: usize,
     pub feasible: usize,
     /// Best feasible value of the first objective, in the metric's units.
@@ -194,7 +196,7 @@ impl StudyProblem<'_, '_> {
         }
         let mut st = self.state.lock().map_err(|_| StudyError::Query("optimiser state lock poisoned".into()))?;
         let first = st.next_index;
-        let wanted: Vec<Assignment> = points.iter().map(|u| from_unit_box(&self.study.spec.design, u)).collect();
+        let wanted: Vec<Assignment> = points.iter().map(|u| from_search_point(&self.study.spec, u)).collect();
         for (k, w) in wanted.iter().enumerate() {
             if let Some(s) = st.stored.get(first + k) {
                 if !same(s, w) {
@@ -273,8 +275,15 @@ impl StudyProblem<'_, '_> {
 
 /// Equal up to the last bits a round trip through the store may change.
 fn same(a: &Assignment, b: &Assignment) -> bool {
+    use super::expand::Value;
     a.0.len() == b.0.len()
-        && a.0.iter().zip(&b.0).all(|((pa, va), (pb, vb))| pa == pb && (va - vb).abs() <= 1e-12 * va.abs().max(vb.abs()).max(1e-300))
+        && a.0.iter().zip(&b.0).all(|((pa, va), (pb, vb))| {
+            pa == pb
+                && match (va, vb) {
+                    (Value::Number(x), Value::Number(y)) => (x - y).abs() <= 1e-12 * x.abs().max(y.abs()).max(1e-300),
+                    (x, y) => x == y,
+                }
+        })
 }
 
 impl CostFunction for &StudyProblem<'_, '_> {
@@ -408,7 +417,7 @@ pub fn optimize_study(
     };
     let settings = Settings {
         method,
-        space: crate::optim::space::Space::continuous(spec.design.len()),
+        space: spec.search_space(),
         objectives: transform.goals.len(),
         budget: resolved.budget,
         batch: resolved.batch,
@@ -424,6 +433,7 @@ pub fn optimize_study(
                 let _ = tx.send(IterationReport {
                     iteration: p.iteration,
                     evaluations: p.evaluations,
+                    cost: p.cost,
                     budget: p.budget,
                     feasible: p.feasible,
                     best: p.best.map(|b| t.metric_value(0, b)),

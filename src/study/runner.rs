@@ -17,7 +17,7 @@ pub const PHYSICS_REVISION: &str = "2026-12-15 issue-13 round 2: ros34pw2 with t
 use tokio::sync::mpsc;
 
 use super::error::StudyError;
-use super::expand::{Plan, plan};
+use super::expand::{FIDELITY_KEY, Plan, plan};
 use super::spec::{BASELINE_KEY, StudySpec};
 use super::store::{Owner, RunEvent, RunOutcome, RunTask, Store};
 use crate::case::{Override, build_in, parse};
@@ -184,12 +184,26 @@ impl LoadedStudy {
                 o.push(s.parse()?);
             }
         } else {
-            for (path, v) in task.design.0.iter().filter(|(p, _)| p != BASELINE_KEY) {
-                o.push(Override::new(path, toml::Value::Float(*v)));
+            // The fidelity level's overrides, then the choice's own `set`, then the values.
+            if let Some(name) = task.design.fidelity() {
+                let f = self.spec.fidelity.iter().find(|f| f.name == name).ok_or_else(|| StudyError::Query(format!("design has unknown fidelity '{name}'")))?;
+                for s in &f.set {
+                    o.push(s.parse()?);
+                }
+            }
+            if let Some((_, c)) = self.spec.categorical() {
+                if let Some(choice) = task.design.choice(&c.path) {
+                    for s in c.set.get(choice).into_iter().flatten() {
+                        o.push(s.parse()?);
+                    }
+                }
+            }
+            for (path, v) in task.design.0.iter().filter(|(p, _)| p != BASELINE_KEY && p != FIDELITY_KEY) {
+                o.push(Override::new(path, v.to_toml()));
             }
         }
         for (path, v) in &task.sample.0 {
-            o.push(Override::new(path, toml::Value::Float(*v)));
+            o.push(Override::new(path, v.to_toml()));
         }
         Ok(o)
     }

@@ -33,6 +33,40 @@ pub struct StudySpec {
     /// O-ring"), run with every uncertain sample after the DOE's designs.
     #[serde(default)]
     pub baseline: Vec<Baseline>,
+    /// Fidelity levels (`[[fidelity]]`) of a multi-fidelity optimisation,
+    /// cheapest first; the last is the truth.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fidelity: Vec<Fidelity>,
+}
+
+/// `[[fidelity]]`: one way of simulating a design, with its relative cost,
+/// e.g. `name = "ring-0.1s", set = ["bearing.type=ring", "drop.duration_s=0.1"], cost = 1`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fidelity {
+    pub name: String,
+    /// Overrides of the base case at this level, applied before the design's values.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// Cost of one design evaluation at this level, in any unit (only ratios matter).
+    pub cost: f64,
+}
+
+/// One choice name or several.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum OneOrMany {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl OneOrMany {
+    pub fn names(&self) -> Vec<&str> {
+        match self {
+            Self::One(s) => vec![s.as_str()],
+            Self::Many(v) => v.iter().map(String::as_str).collect(),
+        }
+    }
 }
 
 /// `[[baseline]]`: a design made by overriding the base case (`set`), not by
@@ -101,12 +135,26 @@ pub struct StudyInfo {
     pub set: Vec<String>,
 }
 
-/// A varied case field: explicit `values`, or `min`/`max` with `levels` (grid) .
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A varied case field: explicit `values`, or `min`/`max` with `levels`
+/// (grid), or — categorical — `choices`, e.g. the damper type
+/// `path = "bearing.support.type", choices = ["fixed", "oring", "sfd"]`.
+/// A variable with `when` is active only under those choices of the
+/// categorical variable (a film clearance only for `sfd`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Variable {
     /// Dotted case path, e.g. `bearing.support.stiffness_n_per_m`.
     pub path: String,
+    /// The choices of a categorical variable (text values of `path`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub choices: Option<Vec<String>>,
+    /// Per choice, overrides applied before `path = choice` (e.g. a whole
+    /// support table: `sfd = ["bearing.support={ type = 'sfd', ... }"]`).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub set: std::collections::BTreeMap<String, Vec<String>>,
+    /// Active only under these choices of the categorical variable.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub when: Option<OneOrMany>,
     pub values: Option<Vec<f64>>,
     pub min: Option<f64>,
     pub max: Option<f64>,
@@ -262,8 +310,12 @@ impl StudySpec {
                 return Err(StudyError::invalid("study.duration_s", format!("must be > 0, got {d}")));
             }
         }
+        self.validate_choices()?;
         for (kind, vars) in [("design", &self.design), ("uncertain", &self.uncertain)] {
             for (i, v) in vars.iter().enumerate() {
+                if v.choices.is_some() {
+                    continue;
+                }
                 v.levels_checked(&format!("{kind}[{i}]"), matches!(self.doe, Doe::LatinHypercube { .. }) && kind == "design")?;
             }
         }
@@ -307,10 +359,122 @@ impl StudySpec {
                 return Err(StudyError::invalid(f, "baselines belong to grid studies, not to optimised ones"));
             }
         }
+        self.validate_fidelities()?;
         if let Some(o) = &self.optimizer {
             self.validate_optimizer(o)?;
         }
         Ok(())
+    }
+
+    /// The categorical design variable, if any, with its index.
+    pub fn categorical(&self) -> Option<(usize, &Variable)> {
+        self.design.iter().enumerate().find(|(_, v)| v.choices.is_some())
+    }
+
+    /// The continuous design variables, in order.
+    pub fn continuous(&self) -> Vec<&Variable> {
+        self.design.iter().filter(|v| v.choices.is_none()).collect()
+    }
+
+    /// Whether `v` is active under `choice` (always, without a categorical variable or `when`).
+    pub fn active(v: &Variable, choice: Option<&str>) -> bool {
+        match (&v.when, choice) {
+            (Some(w), Some(c)) => w.names().contains(&c),
+            _ => true,
+        }
+    }
+
+    fn validate_choices(&self) -> Result<(), StudyError> {
+        let categorical: Vec<(usize, &Variable)> = self.design.iter().enumerate().filter(|(_, v)| v.choices.is_some()).collect();
+        if let Some((i, v)) = self.uncertain.iter().enumerate().find(|(_, v)| v.choices.is_some() || v.when.is_some()) {
+            return Err(StudyError::invalid(format!("uncertain[{i}] '{}'", v.path), "uncertain parameters are numbers: `choices` and `when` belong to [[design]]"));
+        }
+        if categorical.len() > 1 {
+            return Err(StudyError::invalid(format!("design[{}] '{}'.choices", categorical[1].0, categorical[1].1.path), "a study takes one categorical design variable"));
+        }
+        let names: Vec<&str> = categorical.first().map_or(vec![], |(_, v)| v.choices.iter().flatten().map(String::as_str).collect());
+        if let Some((i, v)) = categorical.first() {
+            let f = format!("design[{i}] '{}'", v.path);
+            if v.values.is_some() || v.min.is_some() || v.max.is_some() || v.levels.is_some() || v.log || v.when.is_some() {
+                return Err(StudyError::invalid(f, "a categorical variable takes `choices` (and `set`), not values, min, max, levels, log or when"));
+            }
+            if names.is_empty() || names.iter().any(|c| c.is_empty()) {
+                return Err(StudyError::invalid(format!("{f}.choices"), "give at least one non-empty choice"));
+            }
+            let mut sorted = names.clone();
+            sorted.sort_unstable();
+            if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+                return Err(StudyError::invalid(format!("{f}.choices"), format!("choice '{}' is listed twice", w[0])));
+            }
+            if let Some(k) = v.set.keys().find(|k| !names.contains(&k.as_str())) {
+                return Err(StudyError::invalid(format!("{f}.set.{k}"), format!("'{k}' is not one of the choices {names:?}")));
+            }
+            if !matches!(self.doe, Doe::Grid) {
+                return Err(StudyError::invalid("doe", "a categorical design variable needs the grid DOE (a full factorial per choice) or the optimiser"));
+            }
+            if !self.baseline.is_empty() {
+                return Err(StudyError::invalid("baseline", "with a categorical design variable, make the reference design one of its choices"));
+            }
+        }
+        for (i, v) in self.design.iter().enumerate() {
+            if v.choices.is_none() && !v.set.is_empty() {
+                return Err(StudyError::invalid(format!("design[{i}] '{}'.set", v.path), "`set` belongs to a categorical variable (with `choices`)"));
+            }
+            let Some(w) = &v.when else { continue };
+            let f = format!("design[{i}] '{}'.when", v.path);
+            if names.is_empty() {
+                return Err(StudyError::invalid(f, "`when` needs a categorical design variable (one with `choices`)"));
+            }
+            let given = w.names();
+            if given.is_empty() {
+                return Err(StudyError::invalid(f, "the variable would be active under no choice: name at least one"));
+            }
+            if let Some(bad) = given.iter().find(|g| !names.contains(g)) {
+                return Err(StudyError::invalid(f, format!("'{bad}' is not a choice, so the variable is active under no choice it names; the choices are {names:?}")));
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_fidelities(&self) -> Result<(), StudyError> {
+        if self.fidelity.is_empty() {
+            return Ok(());
+        }
+        if self.optimizer.is_none() {
+            return Err(StudyError::invalid("fidelity", "fidelity levels belong to optimised studies (with [optimizer]); a grid runs at one fidelity"));
+        }
+        if self.fidelity.len() < 2 {
+            return Err(StudyError::invalid("fidelity", "give two or more levels, the truth last (one level is a plain study: put its `set` in [study])"));
+        }
+        for (i, f) in self.fidelity.iter().enumerate() {
+            let field = format!("fidelity[{i}] '{}'", f.name);
+            if f.name.is_empty() || self.fidelity[..i].iter().any(|g| g.name == f.name) {
+                return Err(StudyError::invalid(format!("{field}.name"), "names must be non-empty and distinct"));
+            }
+            if !(f.cost.is_finite() && f.cost > 0.0) {
+                return Err(StudyError::invalid(format!("{field}.cost"), format!("must be a finite number > 0, got {}", f.cost)));
+            }
+            if i > 0 && f.cost <= self.fidelity[i - 1].cost {
+                return Err(StudyError::invalid(
+                    format!("{field}.cost"),
+                    format!("levels go cheapest first, the truth last: cost {} is not above the previous level's {}", f.cost, self.fidelity[i - 1].cost),
+                ));
+            }
+            for s in &f.set {
+                s.parse::<crate::case::Override>().map_err(|e| StudyError::invalid(format!("{field}.set"), e.to_string()))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The optimiser's search space of this study.
+    pub fn search_space(&self) -> crate::optim::space::Space {
+        let continuous = self.continuous();
+        let choices = match self.categorical() {
+            Some((_, c)) => c.choices.iter().flatten().map(|name| continuous.iter().map(|v| Self::active(v, Some(name))).collect()).collect(),
+            None => Vec::new(),
+        };
+        crate::optim::space::Space { continuous: continuous.len(), choices, costs: self.fidelity.iter().map(|f| f.cost).collect() }
     }
 
     /// Checks a study for `catcher study optimize` with optimizer settings `o`.
@@ -330,6 +494,9 @@ impl StudySpec {
             return Err(StudyError::invalid("design", "an optimised study needs at least one [[design]] variable with min and max"));
         }
         for (i, v) in self.design.iter().enumerate() {
+            if v.choices.is_some() {
+                continue;
+            }
             if v.min.is_none() || v.max.is_none() || v.values.is_some() {
                 return Err(StudyError::invalid(
                     format!("design[{i}] '{}'", v.path),
@@ -340,6 +507,17 @@ impl StudySpec {
         }
         if self.objective.is_empty() || self.objective.len() > 2 {
             return Err(StudyError::invalid("objective", format!("the optimiser takes one or two objectives, got {}", self.objective.len())));
+        }
+        if !self.fidelity.is_empty() {
+            if self.objective.len() != 1 {
+                return Err(StudyError::invalid("objective", "a multi-fidelity optimisation takes one objective: give the other as a constraint"));
+            }
+            if o.method != "bo" {
+                return Err(StudyError::invalid("optimizer.method", format!("multi-fidelity search needs bo, got '{}'", o.method)));
+            }
+        }
+        if self.categorical().is_some() && matches!(o.method.as_str(), "nelder-mead" | "pso") {
+            return Err(StudyError::invalid("optimizer.method", format!("'{}' searches continuous variables only; a categorical variable needs bo or random", o.method)));
         }
         if let Some(r) = &o.reference {
             if r.len() != self.objective.len() || r.iter().any(|v| !v.is_finite()) {

@@ -560,6 +560,19 @@ impl Store {
         self.studies().await?.into_iter().find(|s| s.name == name).ok_or_else(|| StudyError::UnknownStudy(name.to_string()))
     }
 
+    /// How many design points of study `name` are at fidelity level `level`
+    /// (the `fidelity` column of `design_points`, migration 0008).
+    pub async fn count_design_fidelity(&self, name: &str, level: &str) -> Result<i64, StudyError> {
+        let id = self.study(name).await?.id;
+        let n: i64 = sqlx::query_scalar("SELECT count(*) FROM design_points WHERE study_id = ? AND fidelity = ?")
+            .bind(id)
+            .bind(level)
+            .fetch_one(&self.pool)
+            .await
+            .map_err(|e| StudyError::Query(e.to_string()))?;
+        Ok(n)
+    }
+
     /// Every run of a study with parameters and metrics.
     pub async fn runs(&self, study_id: i64) -> Result<Vec<RunRow>, StudyError> {
         let err = self.err();

@@ -22,6 +22,10 @@ pub struct StudyView {
     pub runs: Vec<RunRow>,
     pub designs: Vec<DesignResult>,
     pub senses: Senses,
+    /// The fidelity level shown (`None`: single-fidelity, or all levels).
+    pub fidelity: Option<String>,
+    /// Every run, whatever its fidelity.
+    pub all_runs: Vec<RunRow>,
 }
 
 /// A Pareto front on two metrics.
@@ -40,7 +44,35 @@ impl StudyView {
         let (goals, limits) = (spec.goals()?, spec.limits()?);
         let senses = Senses::new(&goals, &limits);
         let designs = designs(&runs, spec.aggregate.robust, &senses, &limits);
-        Ok(Self { row, spec, runs, designs, senses })
+        let mut view = Self { row, spec, all_runs: runs.clone(), runs, designs, senses, fidelity: None };
+        view.select_fidelity(None)?;
+        Ok(view)
+    }
+
+    /// Keeps the designs and runs of one fidelity level: `None`, the truth
+    /// (the default of every reader); `"all"`, every level; else the level
+    /// of that name. Single-fidelity studies are unchanged.
+    pub fn select_fidelity(&mut self, which: Option<&str>) -> Result<(), StudyError> {
+        let levels: Vec<&str> = self.spec.fidelity.iter().map(|f| f.name.as_str()).collect();
+        if levels.is_empty() {
+            return match which {
+                None | Some("all") => Ok(()),
+                Some(w) => Err(StudyError::Query(format!("--fidelity: study '{}' has no fidelity levels (got '{w}')", self.row.name))),
+            };
+        }
+        let keep = match which {
+            Some("all") => None,
+            None => Some(levels[levels.len() - 1].to_string()),
+            Some(w) if levels.contains(&w) => Some(w.to_string()),
+            Some(w) => {
+                return Err(StudyError::Query(format!("--fidelity: '{w}' is not a level of study '{}'; its levels are {} (or all)", self.row.name, levels.join(", "))));
+            }
+        };
+        let runs: Vec<RunRow> = self.all_runs.iter().filter(|r| keep.is_none() || r.design.fidelity() == keep.as_deref()).cloned().collect();
+        self.designs = designs(&runs, self.spec.aggregate.robust, &self.senses, &self.spec.limits()?);
+        self.runs = runs;
+        self.fidelity = keep;
+        Ok(())
     }
 
     /// Reads the study called `name` from the database file `db` (for callers that are not async).

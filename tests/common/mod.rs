@@ -56,7 +56,7 @@ pub fn grid_then_optimizer(dir: &Path, grid: &str, optimize: &str, names: [&str;
         let (parameters, best) = designs(&runs, spec.aggregate.robust, &Senses::new(&goals, &limits), &limits)
             .into_iter()
             .filter(|d| d.feasible)
-            .map(|d| (d.parameters.0.iter().map(|p| p.1).collect::<Vec<f64>>(), d.metrics.get(goals[0].metric).unwrap()))
+            .map(|d| (d.parameters.0.iter().map(|p| p.1.as_number().unwrap_or(f64::NAN)).collect::<Vec<f64>>(), d.metrics.get(goals[0].metric).unwrap()))
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .expect("a feasible design");
         (runs.len(), parameters, best)

@@ -1,0 +1,128 @@
+//! Design search v2 (issue #19): the damper type as a categorical design
+//! variable with conditional settings, and multi-fidelity optimisation
+//! (short drops screen, full drops confirm), through the real CLI and store.
+
+use std::path::Path;
+use std::process::Command;
+
+use catcher::study::expand::{FIDELITY_KEY, plan};
+use catcher::study::spec::StudySpec;
+use catcher::study::store::{Store, blocking};
+use catcher::study::view::StudyView;
+
+fn catcher() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_catcher"))
+}
+
+const GRID: &str = r#"
+[study]
+name = "g"
+base_case = "cases/ring-fixed-mu035.toml"
+
+[[design]]
+path = "bearing.support.type"
+choices = ["fixed", "spring"]
+
+[design.set]
+spring = ["bearing.support={ type = 'spring', stiffness_n_per_m = 1e8 }"]
+
+[[design]]
+path = "bearing.support.stiffness_n_per_m"
+values = [1e7, 1e8, 1e9]
+when = "spring"
+
+[[design]]
+path = "bearing.friction.mu_dynamic"
+values = [0.1, 0.35]
+"#;
+
+#[test]
+fn a_grid_is_a_full_factorial_per_choice_over_its_active_variables() {
+    let spec = StudySpec::parse(GRID, "t").unwrap();
+    let p = plan(&spec).unwrap();
+    let fixed: Vec<_> = p.designs.iter().filter(|d| d.choice("bearing.support.type") == Some("fixed")).collect();
+    let spring: Vec<_> = p.designs.iter().filter(|d| d.choice("bearing.support.type") == Some("spring")).collect();
+    assert_eq!((fixed.len(), spring.len(), p.designs.len()), (2, 6, 8));
+    assert!(fixed.iter().all(|d| d.get("bearing.support.stiffness_n_per_m").is_none()), "inactive under fixed");
+    assert!(spring.iter().all(|d| d.get("bearing.support.stiffness_n_per_m").is_some()));
+}
+
+#[test]
+fn bad_categorical_and_fidelity_input_is_refused_naming_the_field() {
+    let text = std::fs::read_to_string("studies/damper-choice.toml").unwrap();
+    StudySpec::parse(&text, "t").unwrap();
+    let cases = [
+        (text.replace("when = \"sfd\"", "when = \"squeeze\""), "is active under no choice"),
+        (GRID.replace("when = \"spring\"", "when = []"), "active under no choice"),
+        (text.replace("cost = 4", ""), "missing field `cost`"),
+        (text.replace("cost = 4", "cost = 0.5"), "cheapest first"),
+        (text.replace("cost = 4", "cost = -1"), "must be a finite number > 0"),
+        (text.replace("choices = [\"fixed\", \"spring\", \"sfd\"]", "choices = [\"fixed\", \"fixed\"]"), "listed twice"),
+        (GRID.replace("path = \"bearing.friction.mu_dynamic\"", "path = \"bearing.friction.mu_dynamic\"\nwhen = \"sfd\""), "'sfd' is not a choice"),
+        (format!("{GRID}\n[[fidelity]]\nname = \"a\"\ncost = 1\n[[fidelity]]\nname = \"b\"\ncost = 2\n"), "belong to optimised studies"),
+        (text.replace("method = \"bo\"", "method = \"nelder-mead\""), "multi-fidelity search needs bo"),
+    ];
+    for (t, needle) in cases {
+        let e = StudySpec::parse(&t, "t").unwrap_err().to_string();
+        assert!(e.contains(needle), "'{needle}' not in: {e}");
+    }
+    // Through the CLI: exit 2, the field named.
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, text.replace("when = \"sfd\"", "when = \"squeeze\"").replace("cases/", &format!("{}/studies/cases/", env!("CARGO_MANIFEST_DIR")))).unwrap();
+    let out = catcher().args(["study", "optimize"]).arg(&bad).arg("--db").arg(dir.path().join("x.db")).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("film_clearance_mm") && err.contains("when"), "{err}");
+}
+
+fn optimize(db: &Path, budget: &str) -> String {
+    let out = catcher().args(["study", "optimize", "studies/damper-choice.toml", "--quiet", "--budget", budget, "--db"]).arg(db).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("dc.db");
+    optimize(&db, "30");
+    let view = StudyView::load(&db, "damper-choice").unwrap();
+    // Every evaluation is stored with its level; the cost is spent as declared.
+    let cost: f64 = view.all_runs.iter().map(|r| if r.design.fidelity() == Some("ring-0.05s") { 1.0 } else { 4.0 }).sum();
+    assert!(cost <= 30.0 + 1e-9 && cost > 25.0, "cost {cost}");
+    let cheap = view.all_runs.iter().filter(|r| r.design.fidelity() == Some("ring-0.05s")).count();
+    let truth = view.all_runs.iter().filter(|r| r.design.fidelity() == Some("ring-0.2s")).count();
+    assert!(cheap > truth && truth >= 2, "cheap {cheap}, truth {truth}");
+    assert!(view.all_runs.iter().all(|r| r.status == "done"), "every choice's case builds and runs");
+    // Readers default to the truth; every choice was tried at the cheap level.
+    assert_eq!(view.designs.len(), truth);
+    assert!(view.designs.iter().all(|d| d.parameters.fidelity() == Some("ring-0.2s")));
+    for c in ["fixed", "spring", "sfd"] {
+        assert!(view.all_runs.iter().any(|r| r.design.choice("bearing.support.type") == Some(c)), "choice {c} never evaluated");
+    }
+    // A choice's inactive variables are absent, its active ones present.
+    for r in &view.all_runs {
+        let has = |p: &str| r.design.get(p).is_some();
+        match r.design.choice("bearing.support.type") {
+            Some("fixed") => assert!(!has("bearing.support.stiffness_n_per_m") && !has("bearing.support.film_clearance_mm")),
+            Some("spring") => assert!(has("bearing.support.stiffness_n_per_m") && !has("bearing.support.film_clearance_mm")),
+            Some("sfd") => assert!(has("bearing.support.film_clearance_mm") && !has("bearing.support.damping_ns_per_m")),
+            other => panic!("choice {other:?}"),
+        }
+    }
+    // The SQL column shows the level.
+    let n: i64 = blocking(async {
+        let store = Store::open_existing(&db).await.unwrap();
+        store.count_design_fidelity("damper-choice", "ring-0.2s").await.unwrap()
+    });
+    assert_eq!(n as usize, truth);
+    // Resume by replay: a larger budget continues; the first 30 cost units come from the store.
+    let more = optimize(&db, "38");
+    assert!(more.contains("from the store"), "{more}");
+    let again = StudyView::load(&db, "damper-choice").unwrap();
+    let reused = view.all_runs.iter().all(|r| again.all_runs.iter().any(|s| s.design == r.design && s.design_index == r.design_index));
+    assert!(reused, "the stored evaluations are the prefix of the resumed run");
+    assert!(again.all_runs.len() > view.all_runs.len());
+    let _ = FIDELITY_KEY;
+}
