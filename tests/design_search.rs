@@ -54,9 +54,9 @@ fn bad_categorical_and_fidelity_input_is_refused_naming_the_field() {
     let cases = [
         (text.replace("when = \"sfd\"", "when = \"squeeze\""), "is active under no choice"),
         (GRID.replace("when = \"spring\"", "when = []"), "active under no choice"),
-        (text.replace("cost = 4", ""), "missing field `cost`"),
-        (text.replace("cost = 4", "cost = 0.5"), "cheapest first"),
-        (text.replace("cost = 4", "cost = -1"), "must be a finite number > 0"),
+        (text.replace("cost = 4.5", ""), "missing field `cost`"),
+        (text.replace("cost = 4.5", "cost = 0.5"), "cheapest first"),
+        (text.replace("cost = 4.5", "cost = -1"), "must be a finite number > 0"),
         (text.replace("choices = [\"fixed\", \"spring\", \"sfd\"]", "choices = [\"fixed\", \"fixed\"]"), "listed twice"),
         (GRID.replace("path = \"bearing.friction.mu_dynamic\"", "path = \"bearing.friction.mu_dynamic\"\nwhen = \"sfd\""), "'sfd' is not a choice"),
         (format!("{GRID}\n[[fidelity]]\nname = \"a\"\ncost = 1\n[[fidelity]]\nname = \"b\"\ncost = 2\n"), "belong to optimised studies"),
@@ -74,6 +74,12 @@ fn bad_categorical_and_fidelity_input_is_refused_naming_the_field() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("film_clearance_mm") && err.contains("when"), "{err}");
+    // A level's own base case that does not exist: exit 2, the field named.
+    std::fs::write(&bad, text.replace("base_case = \"cases/ring-fixed-mu035.toml\"", "base_case = \"cases/no-such-case.toml\"").replace("cases/", &format!("{}/studies/cases/", env!("CARGO_MANIFEST_DIR")))).unwrap();
+    let out = catcher().args(["study", "optimize"]).arg(&bad).arg("--db").arg(dir.path().join("x.db")).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("no-such-case.toml") && err.contains("fidelity[0].base_case"), "{err}");
 }
 
 fn optimize(db: &Path, budget: &str) -> String {
@@ -89,15 +95,20 @@ fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_res
     optimize(&db, "30");
     let view = StudyView::load(&db, "damper-choice").unwrap();
     // Every evaluation is stored with its level; the cost is spent as declared.
-    let cost: f64 = view.all_runs.iter().map(|r| if r.design.fidelity() == Some("ring-0.05s") { 1.0 } else { 4.0 }).sum();
-    assert!(cost <= 30.0 + 1e-9 && cost > 25.0, "cost {cost}");
-    let cheap = view.all_runs.iter().filter(|r| r.design.fidelity() == Some("ring-0.05s")).count();
-    let truth = view.all_runs.iter().filter(|r| r.design.fidelity() == Some("ring-0.2s")).count();
+    let cost: f64 = view.all_runs.iter().map(|r| if r.design.fidelity() == Some("ring-0.1s") { 1.0 } else { 4.5 }).sum();
+    assert!(cost <= 30.0 + 1e-9 && cost > 30.0 - 4.5, "cost {cost}");
+    let cheap = view.all_runs.iter().filter(|r| r.design.fidelity() == Some("ring-0.1s")).count();
+    let truth = view.all_runs.iter().filter(|r| r.design.fidelity() == Some("ball-0.2s")).count();
     assert!(cheap > truth && truth >= 2, "cheap {cheap}, truth {truth}");
     assert!(view.all_runs.iter().all(|r| r.status == "done"), "every choice's case builds and runs");
+    // The cheap level runs its own base case (ring ABs: no fatigue life), the truth ball ABs (a life).
+    for r in &view.all_runs {
+        let life = r.metrics.get(catcher::study::metrics::Metric::LifeDrops);
+        assert_eq!(life.is_some(), r.design.fidelity() == Some("ball-0.2s"), "{:?}", r.design);
+    }
     // Readers default to the truth; every choice was tried at the cheap level.
     assert_eq!(view.designs.len(), truth);
-    assert!(view.designs.iter().all(|d| d.parameters.fidelity() == Some("ring-0.2s")));
+    assert!(view.designs.iter().all(|d| d.parameters.fidelity() == Some("ball-0.2s")));
     for c in ["fixed", "spring", "sfd"] {
         assert!(view.all_runs.iter().any(|r| r.design.choice("bearing.support.type") == Some(c)), "choice {c} never evaluated");
     }
@@ -114,7 +125,7 @@ fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_res
     // The SQL column shows the level.
     let n: i64 = blocking(async {
         let store = Store::open_existing(&db).await.unwrap();
-        store.count_design_fidelity("damper-choice", "ring-0.2s").await.unwrap()
+        store.count_design_fidelity("damper-choice", "ball-0.2s").await.unwrap()
     });
     assert_eq!(n as usize, truth);
     // Resume by replay: a larger budget continues; the first 30 cost units come from the store.

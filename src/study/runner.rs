@@ -43,6 +43,22 @@ pub struct LoadedStudy {
     pub inputs: Vec<(PathBuf, String)>,
     /// The first run's [`crate::case::BuiltCase::notes`] (how its inputs were read).
     pub notes: Vec<String>,
+    /// Per fidelity level, its own base case (path, text) if it names one.
+    pub level_cases: Vec<Option<(PathBuf, String)>>,
+}
+
+/// The folder the study file's relative paths start from, given where its
+/// base case (`relative` in the study file) was found.
+fn study_dir(base_case_path: &Path, relative: &Path) -> PathBuf {
+    let mut dir = base_case_path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let up = relative.parent().map_or(0, |p| p.components().count());
+    if relative.components().any(|c| matches!(c, std::path::Component::ParentDir)) {
+        return dir;
+    }
+    for _ in 0..up {
+        dir = dir.parent().unwrap_or(Path::new(".")).to_path_buf();
+    }
+    dir
 }
 
 impl LoadedStudy {
@@ -70,7 +86,24 @@ impl LoadedStudy {
         confine: Option<&[PathBuf]>,
     ) -> Result<Self, StudyError> {
         let plan = plan(&spec)?;
-        let mut study = Self { spec, spec_text, base_case_path, base_case_text, plan, inputs: Vec::new(), notes: Vec::new() };
+        let dir = study_dir(&base_case_path, &spec.study.base_case);
+        let mut level_cases = Vec::new();
+        for (i, f) in spec.fidelity.iter().enumerate() {
+            let Some(rel) = &f.base_case else {
+                level_cases.push(None);
+                continue;
+            };
+            let path = dir.join(rel);
+            if let Some(roots) = confine {
+                within(roots, &path)?;
+            }
+            let text = std::fs::read_to_string(&path).map_err(|e| StudyError::Io {
+                path: path.display().to_string(),
+                message: format!("{e} (fidelity[{i}].base_case is relative to the study file)"),
+            })?;
+            level_cases.push(Some((path, text)));
+        }
+        let mut study = Self { spec, spec_text, base_case_path, base_case_text, plan, inputs: Vec::new(), notes: Vec::new(), level_cases };
         if let Some(roots) = confine {
             for f in study.input_files()? {
                 within(roots, &f)?;
@@ -82,6 +115,11 @@ impl LoadedStudy {
             let case = study.build_case(&RunTask { id: 0, design_index: 0, sample_index: 0, design: d.clone(), sample: s.clone() })?;
             study.check_metrics_are_computed(&case)?;
             study.notes = case.notes;
+            // And every choice and fidelity level (their `set` and base cases
+            // make other cases): the first design of each choice at each level.
+            for d in study.check_designs() {
+                study.build_case(&RunTask { id: 0, design_index: 0, sample_index: 0, design: d, sample: s.clone() })?;
+            }
             // And every baseline (the last designs).
             let n = study.plan.designs.len();
             for (k, d) in study.plan.designs[n - study.spec.baseline.len()..].iter().enumerate() {
@@ -118,19 +156,59 @@ impl LoadedStudy {
         Ok(())
     }
 
+    /// The first grid design of each choice, at each fidelity level (with
+    /// its level's key): designs whose cases differ by more than numbers.
+    fn check_designs(&self) -> Vec<super::expand::Assignment> {
+        use super::expand::{Assignment, Value};
+        let mut firsts: Vec<Assignment> = Vec::new();
+        let choice = |a: &Assignment| self.spec.categorical().and_then(|(_, c)| a.choice(&c.path).map(str::to_string));
+        for d in &self.plan.designs {
+            if !firsts.iter().any(|f| choice(f) == choice(d)) {
+                firsts.push(d.clone());
+            }
+        }
+        if self.spec.fidelity.is_empty() {
+            return firsts;
+        }
+        firsts
+            .iter()
+            .flat_map(|d| {
+                self.spec.fidelity.iter().map(move |f| {
+                    let mut a = d.clone();
+                    a.0.push((FIDELITY_KEY.to_string(), Value::Choice(f.name.clone())));
+                    a
+                })
+            })
+            .collect()
+    }
+
+    /// The base case (path, text) of a design: its fidelity level's own, else the study's.
+    fn base_case_of(&self, design: &super::expand::Assignment) -> (&Path, &str) {
+        let own = design.fidelity().and_then(|name| {
+            let i = self.spec.fidelity.iter().position(|f| f.name == name)?;
+            self.level_cases.get(i)?.as_ref()
+        });
+        match own {
+            Some((p, t)) => (p.as_path(), t.as_str()),
+            None => (self.base_case_path.as_path(), self.base_case_text.as_str()),
+        }
+    }
+
     /// The files the runs' cases read. Design variables are numbers, so only
-    /// the study's `set` and the baselines' can change which files a case
-    /// names: the first design and every baseline cover all of them.
+    /// the study's `set`, the choices' and levels' `set` and base cases, and
+    /// the baselines' can change which files a case names: the first design
+    /// of every choice at every level, and every baseline, cover all of them.
     pub fn input_files(&self) -> Result<Vec<PathBuf>, StudyError> {
-        let dir = self.base_case_path.parent().unwrap_or(Path::new("."));
-        let (Some(d), Some(s)) = (self.plan.designs.first(), self.plan.samples.first()) else { return Ok(Vec::new()) };
+        let (Some(_), Some(s)) = (self.plan.designs.first(), self.plan.samples.first()) else { return Ok(Vec::new()) };
         let n = self.plan.designs.len();
-        let mut tasks = vec![d.clone()];
+        let mut tasks = self.check_designs();
         tasks.extend(self.plan.designs[n - self.spec.baseline.len().min(n)..].iter().cloned());
         let mut files = Vec::new();
         for design in tasks {
+            let (path, text) = self.base_case_of(&design);
+            let dir = path.parent().unwrap_or(Path::new("."));
             let task = RunTask { id: 0, design_index: 0, sample_index: 0, design, sample: s.clone() };
-            let spec = parse(&self.base_case_text, &self.overrides(&task)?, &self.base_case_path.display().to_string())?;
+            let spec = parse(text, &self.overrides(&task)?, &path.display().to_string())?;
             files.extend(spec.input_files().into_iter().map(|f| dir.join(f)));
         }
         files.sort();
@@ -160,6 +238,10 @@ impl LoadedStudy {
         h.update(self.spec_text.as_bytes());
         h.update([0]);
         h.update(self.base_case_text.as_bytes());
+        for (_, text) in self.level_cases.iter().flatten() {
+            h.update([0]);
+            h.update(text.as_bytes());
+        }
         for (path, digest) in &self.inputs {
             let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
             h.update([0]);
@@ -209,8 +291,9 @@ impl LoadedStudy {
     }
 
     pub fn build_case(&self, task: &RunTask) -> Result<crate::case::BuiltCase, StudyError> {
-        let spec = parse(&self.base_case_text, &self.overrides(task)?, &self.base_case_path.display().to_string())?;
-        let dir = self.base_case_path.parent().unwrap_or(Path::new("."));
+        let (path, text) = self.base_case_of(&task.design);
+        let spec = parse(text, &self.overrides(task)?, &path.display().to_string())?;
+        let dir = path.parent().unwrap_or(Path::new("."));
         Ok(build_in(&spec, &self.spec.study.name, dir)?)
     }
 

@@ -45,6 +45,10 @@ pub struct StudySpec {
 #[serde(deny_unknown_fields)]
 pub struct Fidelity {
     pub name: String,
+    /// A base case of this level's own (e.g. ring ABs for a cheap level under
+    /// a ball-by-ball truth), relative to the study file; default: the study's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_case: Option<PathBuf>,
     /// Overrides of the base case at this level, applied before the design's values.
     #[serde(default)]
     pub set: Vec<String>,
