@@ -126,3 +126,32 @@ fn same_seed_same_points_and_a_shorter_budget_is_a_prefix() {
     assert_eq!(&long.0[..15], &a.0[..], "resuming with a larger budget continues the same sequence");
     assert_ne!(run(15, 2).0[..6], a.0[..6], "another seed, another initial design");
 }
+
+#[test]
+fn multi_fidelity_cost_accounting_and_only_truth_evaluations_count_as_found() {
+    use catcher::optim::test_functions::{AtFidelity, MultiFidelityFunction};
+    let space = Space { continuous: 1, choices: vec![], costs: vec![1.0, 10.0] };
+    for budget in [37, 60] {
+        let s = Settings { method: Method::Bo, space: space.clone(), objectives: 1, budget, batch: 2, initial: None, seed: 3, reference: None };
+        let trace = optimize(AtFidelity { function: MultiFidelityFunction::ForresterMf, space: space.clone() }, &s, |_| {}).unwrap();
+        let cost: f64 = trace.0.iter().map(|r| space.cost_of(&r.x)).sum();
+        assert!(cost <= budget as f64 && cost > budget as f64 - 10.0, "budget {budget}: spent {cost}");
+        assert!(trace.0.iter().all(|r| r.screening == space.screening(&r.x)));
+        assert!(trace.0.iter().any(|r| r.screening) && trace.0.iter().any(|r| !r.screening), "both levels used");
+        // The best is the best truth evaluation, never a (lower, biased) cheap one.
+        let best = trace.best().unwrap();
+        assert!(!best.screening);
+        let truth_min = trace.0.iter().filter(|r| !r.screening).map(|r| r.evaluation.objectives[0]).fold(f64::INFINITY, f64::min);
+        assert_eq!(best.evaluation.objectives[0], truth_min);
+        assert_eq!(trace.best_history().last().copied().flatten(), Some(truth_min));
+        let cheap_min = trace.0.iter().filter(|r| r.screening).map(|r| r.evaluation.objectives[0]).fold(f64::INFINITY, f64::min);
+        assert!(cheap_min < truth_min, "Forrester's cheap level lies below the truth: the test can tell them apart");
+    }
+    // Other methods refuse fidelity levels; Nelder–Mead refuses a categorical variable.
+    let s = Settings { method: Method::Random, space: space.clone(), objectives: 1, budget: 30, batch: 1, initial: None, seed: 0, reference: None };
+    assert!(optimize(AtFidelity { function: MultiFidelityFunction::ForresterMf, space: space.clone() }, &s, |_| {}).is_err());
+    let cat = Space { continuous: 1, choices: vec![vec![true], vec![false]], costs: vec![] };
+    let s = Settings { method: Method::NelderMead, space: cat, objectives: 1, budget: 30, batch: 1, initial: None, seed: 0, reference: None };
+    let e = optimize(TestFunction::Branin, &s, |_| {}).unwrap_err().to_string();
+    assert!(e.contains("categorical"), "{e}");
+}

@@ -235,7 +235,10 @@ impl BayesianOptimizer {
             // a point the budget cannot pay for ends the run instead.
             let screen = (0..top.min(surrogates.objective.n_levels())).find(|&l| {
                 let gamma = SCREEN_FRACTION * (self.space.cost(l) / self.space.cost(top)).sqrt() * surrogates.objective.spread(l);
-                surrogates.objective.predict_level(&s, l).std_dev() > gamma
+                // A deterministic simulation is never repeated at the same point and level.
+                let done = records.iter().any(|r| self.space.decode(&r.x).level == l && same_point(&self.space.surrogate_input(&r.x), &s))
+                    || chosen.iter().any(|c| c.1 == l && same_point(&self.space.surrogate_input(&c.0), &s));
+                !done && surrogates.objective.predict_level(&s, l).std_dev() > gamma
             });
             let level = screen.unwrap_or(top);
             if self.space.cost(level) > budget_left {
@@ -301,6 +304,11 @@ impl BayesianOptimizer {
             None => (state, Some(kv)),
         }
     }
+}
+
+/// Equal up to round-off.
+fn same_point(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9)
 }
 
 /// Greedy maximin subset of `from` (indices into `points`) of size `n`: the
