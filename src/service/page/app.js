@@ -33,6 +33,7 @@ const getJson = async (path) => (await api(path)).json();
 const isLife = (metric) => metric.startsWith("life_drops");
 function fmt(v) {
   if (v === null || v === undefined) return "–";
+  if (typeof v === "string") return v; // a categorical choice (the damper type) or a fidelity level
   const a = Math.abs(v);
   return a !== 0 && (a >= 1e4 || a < 1e-3) ? v.toExponential(3) : String(Math.round(v * 1e4) / 1e4);
 }
