@@ -57,7 +57,7 @@ fn bad_categorical_and_fidelity_input_is_refused_naming_the_field() {
         (text.replace("cost = 4.5", ""), "missing field `cost`"),
         (text.replace("cost = 4.5", "cost = 0.5"), "cheapest first"),
         (text.replace("cost = 4.5", "cost = -1"), "must be a finite number > 0"),
-        (text.replace("choices = [\"fixed\", \"spring\", \"sfd\"]", "choices = [\"fixed\", \"fixed\"]"), "listed twice"),
+        (text.replace("choices = [\"fixed\", \"spring\", \"oring\", \"sfd\"]", "choices = [\"fixed\", \"fixed\"]"), "listed twice"),
         (GRID.replace("path = \"bearing.friction.mu_dynamic\"", "path = \"bearing.friction.mu_dynamic\"\nwhen = \"sfd\""), "'sfd' is not a choice"),
         (format!("{GRID}\n[[fidelity]]\nname = \"a\"\ncost = 1\n[[fidelity]]\nname = \"b\"\ncost = 2\n"), "belong to optimised studies"),
         (text.replace("method = \"bo\"", "method = \"nelder-mead\""), "multi-fidelity search needs bo"),
@@ -109,7 +109,7 @@ fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_res
     // Readers default to the truth; every choice was tried at the cheap level.
     assert_eq!(view.designs.len(), truth);
     assert!(view.designs.iter().all(|d| d.parameters.fidelity() == Some("ball-0.2s")));
-    for c in ["fixed", "spring", "sfd"] {
+    for c in ["fixed", "spring", "oring", "sfd"] {
         assert!(view.all_runs.iter().any(|r| r.design.choice("bearing.support.type") == Some(c)), "choice {c} never evaluated");
     }
     // A choice's inactive variables are absent, its active ones present.
@@ -119,6 +119,7 @@ fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_res
             Some("fixed") => assert!(!has("bearing.support.stiffness_n_per_m") && !has("bearing.support.film_clearance_mm")),
             Some("spring") => assert!(has("bearing.support.stiffness_n_per_m") && !has("bearing.support.film_clearance_mm")),
             Some("sfd") => assert!(has("bearing.support.film_clearance_mm") && !has("bearing.support.damping_ns_per_m")),
+            Some("oring") => assert!(has("bearing.support.squeeze_ratio_percent") && !has("bearing.support.stiffness_n_per_m")),
             other => panic!("choice {other:?}"),
         }
     }
