@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use catcher::study::expand::{FIDELITY_KEY, plan};
+use catcher::study::expand::plan;
 use catcher::study::spec::StudySpec;
 use catcher::study::store::{Store, blocking};
 use catcher::study::view::StudyView;
@@ -136,5 +136,4 @@ fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_res
     let reused = view.all_runs.iter().all(|r| again.all_runs.iter().any(|s| s.design == r.design && s.design_index == r.design_index));
     assert!(reused, "the stored evaluations are the prefix of the resumed run");
     assert!(again.all_runs.len() > view.all_runs.len());
-    let _ = FIDELITY_KEY;
 }

@@ -41,10 +41,15 @@ struct Level {
 
 impl Level {
     fn trend_at(&self, x: &[f64]) -> f64 {
-        match self.trend.split_first() {
-            Some((b0, b)) => b0 + b.iter().zip(x).map(|(b, x)| b * x).sum::<f64>(),
-            None => 0.0,
-        }
+        linear_trend(&self.trend, x)
+    }
+}
+
+/// β₀ + Σ β_j x_j (0 without coefficients); a categorical coordinate after the continuous ones is not reached.
+fn linear_trend(beta: &[f64], x: &[f64]) -> f64 {
+    match beta.split_first() {
+        Some((b0, b)) => b0 + b.iter().zip(x).map(|(b, x)| b * x).sum::<f64>(),
+        None => 0.0,
     }
 }
 
@@ -81,8 +86,7 @@ impl MultiFidelityGp {
                     // from a handful of truth points; δ's GP models what is left.
                     let rho = beta[0];
                     let trend = beta[1..].to_vec();
-                    let probe = Level { data: LevelData::default(), rho, gp: levels[0].gp.clone(), trend: trend.clone() };
-                    let r: Vec<f64> = d.y.iter().zip(&m).zip(&d.x).map(|((y, m), x)| y - rho * m - probe.trend_at(x)).collect();
+                    let r: Vec<f64> = d.y.iter().zip(&m).zip(&d.x).map(|((y, m), x)| y - rho * m - linear_trend(&trend, x)).collect();
                     let gp = GaussianProcess::fit_mixed(d.x.clone(), &r, categorical, options, warm_l, rng)?;
                     Level { data: d, rho, gp, trend }
                 } else {

@@ -518,18 +518,15 @@ mod tests {
         assert!((gp.predict(&[1.5 / 7.0]).mean - ((6.0 * 1.5 / 7.0f64).sin() + 2.0)).abs() < 0.05);
     }
 
-    #[test]
-    fn gradient_of_the_likelihood_matches_finite_differences() {
-        let x: Vec<Vec<f64>> = (0..12).map(|i| vec![(i as f64 * 0.37) % 1.0, (i as f64 * 0.61) % 1.0]).collect();
-        let y: Vec<f64> = x.iter().map(|p| p[0] * p[0] - (3.0 * p[1]).cos()).collect();
-        let (m, s) = standardisation(&y).unwrap();
+    /// The analytic gradient of −ln p at `u` against central differences.
+    fn assert_gradient_matches(x: &[Vec<f64>], y: &[f64], d: usize, categorical: bool, u: &[f64]) {
+        let (m, s) = standardisation(y).unwrap();
         let ys: Vec<f64> = y.iter().map(|v| (v - m) / s).collect();
-        let f = NegLnLikelihood::new(&x, &ys, 2, false);
-        let u = vec![-0.3, 0.4, 0.2, -1.0];
-        let (_, g) = f.compute(&u);
+        let f = NegLnLikelihood::new(x, &ys, d, categorical);
+        let (_, g) = f.compute(u);
         for i in 0..u.len() {
-            let mut up = u.clone();
-            let mut dn = u.clone();
+            let mut up = u.to_vec();
+            let mut dn = u.to_vec();
             up[i] += 1e-6;
             dn[i] -= 1e-6;
             let numeric = (f.compute(&up).0 - f.compute(&dn).0) / 2e-6;
@@ -538,22 +535,17 @@ mod tests {
     }
 
     #[test]
+    fn gradient_of_the_likelihood_matches_finite_differences() {
+        let x: Vec<Vec<f64>> = (0..12).map(|i| vec![(i as f64 * 0.37) % 1.0, (i as f64 * 0.61) % 1.0]).collect();
+        let y: Vec<f64> = x.iter().map(|p| p[0] * p[0] - (3.0 * p[1]).cos()).collect();
+        assert_gradient_matches(&x, &y, 2, false, &[-0.3, 0.4, 0.2, -1.0]);
+    }
+
+    #[test]
     fn gradient_with_a_categorical_coordinate_matches_finite_differences() {
         let x: Vec<Vec<f64>> = (0..15).map(|i| vec![(i as f64 * 0.37) % 1.0, (i as f64 * 0.61) % 1.0, (i % 3) as f64]).collect();
         let y: Vec<f64> = x.iter().map(|p| p[0] * p[0] - (3.0 * p[1]).cos() + 0.5 * p[2]).collect();
-        let (m, s) = standardisation(&y).unwrap();
-        let ys: Vec<f64> = y.iter().map(|v| (v - m) / s).collect();
-        let f = NegLnLikelihood::new(&x, &ys, 2, true);
-        let u = vec![-0.3, 0.4, 0.2, -1.0, 0.3];
-        let (_, g) = f.compute(&u);
-        for i in 0..u.len() {
-            let mut up = u.clone();
-            let mut dn = u.clone();
-            up[i] += 1e-6;
-            dn[i] -= 1e-6;
-            let numeric = (f.compute(&up).0 - f.compute(&dn).0) / 2e-6;
-            assert!((numeric - g[i]).abs() < 1e-5 * numeric.abs().max(1.0), "∂/∂u{i}: {numeric} vs {}", g[i]);
-        }
+        assert_gradient_matches(&x, &y, 2, true, &[-0.3, 0.4, 0.2, -1.0, 0.3]);
     }
 
     #[test]

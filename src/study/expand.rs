@@ -170,12 +170,7 @@ fn latin_hypercube(vars: &[Variable], n: usize, seed: u64) -> Vec<Assignment> {
 /// linear or logarithmic.
 pub fn from_unit_box(vars: &[Variable], u: &[f64]) -> Assignment {
     Assignment(
-        vars.iter()
-            .zip(u)
-            .map(|(v, &s)| {
-                (v.path.clone(), Value::Number(scaled(v, s)))
-            })
-            .collect(),
+        vars.iter().zip(u).map(|(v, &s)| (v.path.clone(), Value::Number(scaled(v, s)))).collect(),
     )
 }
 
