@@ -161,8 +161,14 @@ pub struct InnerRaceDamage {
     shear_per_cbrt_load: f64,
     surface_per_cbrt_load: f64,
     segments: Vec<SegmentHistory>,
-    loaded: Vec<bool>,
+    /// Segments under a ball at the last record, and the signed τ0 of those
+    /// under one now: only these see a new value, so a step costs the balls,
+    /// not the segments (a few of the 100 by default are loaded at any time).
+    loaded: Vec<usize>,
+    touched: Vec<usize>,
     now: Vec<f64>,
+    /// The ball loads of the last update (kept to reuse its memory).
+    loads: Vec<BallLoad>,
     max_shear: f64,
     max_surface: f64,
     last_t: f64,
@@ -177,8 +183,10 @@ impl InnerRaceDamage {
             shear_per_cbrt_load: unit.orthogonal_shear,
             surface_per_cbrt_load: bearing.fatigue.surface_friction * unit.max_pressure,
             segments: vec![SegmentHistory::new(); n],
-            loaded: vec![false; n],
+            loaded: Vec::new(),
+            touched: Vec::new(),
             now: vec![0.0; n],
+            loads: Vec::with_capacity(bearing.n_balls),
             max_shear: 0.0,
             max_surface: 0.0,
             last_t: 0.0,
@@ -192,29 +200,41 @@ impl InnerRaceDamage {
     pub fn record(&mut self, t: f64, race_angle: f64, loads: &[BallLoad]) {
         let n = self.segments.len();
         let width = 2.0 * std::f64::consts::PI / n as f64;
-        self.now.fill(0.0);
         for l in loads {
             if l.inner <= 0.0 {
                 continue;
             }
-            let tau = self.shear_per_cbrt_load * l.inner.cbrt();
+            let cbrt_load = l.inner.cbrt();
+            let tau = self.shear_per_cbrt_load * cbrt_load;
             self.max_shear = self.max_shear.max(tau);
-            self.max_surface = self.max_surface.max(self.surface_per_cbrt_load * l.inner.cbrt());
+            self.max_surface = self.max_surface.max(self.surface_per_cbrt_load * cbrt_load);
             let rel = (l.angle - race_angle).rem_euclid(2.0 * std::f64::consts::PI) / width;
             let k = (rel as usize).min(n - 1);
             let signed = if rel - (k as f64) < 0.5 { tau } else { -tau };
+            if self.now[k] == 0.0 && signed != 0.0 {
+                self.touched.push(k);
+            }
             if signed.abs() > self.now[k].abs() {
                 self.now[k] = signed;
             }
         }
         let curve = self.fatigue.curve;
         let calibrated = self.fatigue.calibrated_coefficient_pa.map(|c| curve.with_coefficient(c));
-        for k in 0..n {
-            if self.now[k] != 0.0 || self.loaded[k] {
-                self.segments[k].push(t, self.now[k], (&curve, calibrated.as_ref()));
+        let curves = (&curve, calibrated.as_ref());
+        // Segments a ball has just left return to zero stress.
+        for &k in &self.loaded {
+            if self.now[k] == 0.0 {
+                self.segments[k].push(t, 0.0, curves);
             }
-            self.loaded[k] = self.now[k] != 0.0;
         }
+        for &k in &self.touched {
+            self.segments[k].push(t, self.now[k], curves);
+        }
+        for &k in &self.touched {
+            self.now[k] = 0.0;
+        }
+        std::mem::swap(&mut self.loaded, &mut self.touched);
+        self.touched.clear();
         self.last_t = t;
     }
 
@@ -246,8 +266,10 @@ impl InnerRaceDamage {
 
 impl DamageTracker for InnerRaceDamage {
     fn update(&mut self, t: f64, x: &[f64]) {
-        let loads = self.bearing.ball_loads(x);
+        let mut loads = std::mem::take(&mut self.loads);
+        self.bearing.ball_loads_into(x, &mut loads);
         self.record(t, x[5], &loads);
+        self.loads = loads;
     }
 
     fn finish(self: Box<Self>) -> DamageReport {

@@ -66,6 +66,7 @@ impl Dopri5 {
         let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; 7];
         let mut y_stage = vec![0.0; n];
         let mut y_new = vec![0.0; n];
+        let mut err_vec = vec![0.0; n];
         let n_ev = sys.n_events();
         let (mut ev_old, mut ev_new) = (vec![0.0; n_ev], vec![0.0; n_ev]);
         sys.events(&y, &mut ev_old);
@@ -96,14 +97,17 @@ impl Dopri5 {
             // Stage 7 is evaluated at the 5th-order solution (FSAL), so y_stage holds y_new.
             y_new.copy_from_slice(&y_stage);
 
+            // The embedded error Σ E_s k_s, summed stage by stage over contiguous rows.
+            err_vec.fill(0.0);
+            for (s, ks) in k.iter().enumerate() {
+                for (e, kv) in err_vec.iter_mut().zip(ks) {
+                    *e += E[s] * kv;
+                }
+            }
             let mut err2 = 0.0;
             for i in 0..n {
-                let mut e = 0.0;
-                for (s, ks) in k.iter().enumerate() {
-                    e += E[s] * ks[i];
-                }
                 let sc = self.tolerance * (scales[i] + y[i].abs().max(y_new[i].abs()));
-                err2 += (h_try * e / sc).powi(2);
+                err2 += (h_try * err_vec[i] / sc).powi(2);
             }
             let err = (err2 / n as f64).sqrt();
 

@@ -65,8 +65,8 @@ impl NodeReader {
     /// Adds the modal force of a nodal force: `Φ_rowsᵀ F`.
     #[inline]
     fn load(&self, force: [f64; 2], modal: &mut [f64]) {
-        for j in 0..modal.len() {
-            modal[j] += self.y[j] * force[0] + self.z[j] * force[1];
+        for ((m, y), z) in modal.iter_mut().zip(&self.y).zip(&self.z) {
+            *m += y * force[0] + z * force[1];
         }
     }
 }
@@ -234,23 +234,22 @@ impl DenseRows {
     }
 }
 
-/// Dot product with four partial sums.
+/// Dot product with four partial sums (lane l sums the entries ≡ l mod 4, the
+/// tail after them), written over exact chunks so that it compiles to packed
+/// arithmetic without bounds checks.
 #[inline]
 fn dot4(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
+    let (a, b) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
+    let tail = a.remainder().iter().zip(b.remainder());
     let mut acc = [0.0; 4];
-    let chunks = n / 4;
-    for c in 0..chunks {
-        for l in 0..4 {
-            acc[l] += a[4 * c + l] * b[4 * c + l];
-        }
+    for (x, y) in a.zip(b) {
+        acc[0] += x[0] * y[0];
+        acc[1] += x[1] * y[1];
+        acc[2] += x[2] * y[2];
+        acc[3] += x[3] * y[3];
     }
-    let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for k in 4 * chunks..n {
-        sum += a[k] * b[k];
-    }
-    sum
+    tail.fold((acc[0] + acc[1]) + (acc[2] + acc[3]), |s, (x, y)| s + x * y)
 }
 
 /// Rayleigh damping in modal space is diagonal: `α_M + α_K ω_j²` on the

@@ -193,9 +193,17 @@ impl BallBearing {
         let (ui, vi, wo, omega_c) = ([x[0], x[1]], [x[2], x[3]], [x[6], x[7]], self.cage_speed(x[4]));
         let theta_c = x[10];
         let pitch = 2.0 * std::f64::consts::PI / self.n_balls as f64;
+        // Ball j sits at θ_c + j·pitch: its direction is ball j−1's turned by
+        // the pitch (two sin_cos per call instead of one per ball, which was
+        // half of a ball-AB right-hand side; the recurrence's rounding, ~Z·1e-16,
+        // is far below the integrator's tolerance).
+        let (sin_pitch, cos_pitch) = pitch.sin_cos();
+        let (mut s, mut c) = theta_c.sin_cos();
         for j in 0..self.n_balls {
+            if j > 0 {
+                (s, c) = (s * cos_pitch + c * sin_pitch, c * cos_pitch - s * sin_pitch);
+            }
             let angle = theta_c + pitch * j as f64;
-            let (s, c) = angle.sin_cos();
             let e = [c, s];
             let t = [-s, c];
             let (r, r_dot) = (x[RACE_STATES + 2 * j], x[RACE_STATES + 2 * j + 1]);
@@ -214,8 +222,14 @@ impl BallBearing {
     /// Load of every ball at states `x` (for results and life bookkeeping).
     pub fn ball_loads(&self, x: &[f64]) -> Vec<BallLoad> {
         let mut out = Vec::with_capacity(self.n_balls);
-        self.balls(x, |_, b| out.push(b.load));
+        self.ball_loads_into(x, &mut out);
         out
+    }
+
+    /// The same into `out` (cleared first), for callers that keep the buffer.
+    pub fn ball_loads_into(&self, x: &[f64], out: &mut Vec<BallLoad>) {
+        out.clear();
+        self.balls(x, |_, b| out.push(b.load));
     }
 }
 
