@@ -4,6 +4,7 @@ pub mod amb;
 pub mod bearing;
 pub mod component;
 pub mod contact;
+pub mod dense_rows;
 pub mod linear_structure;
 pub mod material;
 pub mod modal_basis;

@@ -12,6 +12,7 @@
 //! 5. **rotor** — `η̈ = Φᵀ F − C_m η̇ − Ω Gₘ η̇ − Λ η` (eq. 28 in modal form), with
 //!    `C_m = diag(α_M + α_K ω_j²)` on the elastic modes and 0 on the rigid-body modes.
 
+use crate::model::dense_rows::{DenseRows, dot4};
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::AuxBearing;
 use crate::model::component::{Component, ContactReport, RotorPort, StiffTerm};
@@ -212,44 +213,6 @@ impl DropSystem {
         }
         e
     }
-}
-
-/// A small dense matrix by rows, multiplied with four independent partial sums
-/// (the sequential sum of an iterator is one long dependency chain).
-#[derive(Debug, Clone)]
-struct DenseRows {
-    n_cols: usize,
-    value: Vec<f64>,
-}
-
-impl DenseRows {
-    fn from_dense(a: &nalgebra::DMatrix<f64>) -> Self {
-        let value = (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |j| a[(i, j)])).collect();
-        Self { n_cols: a.ncols(), value }
-    }
-
-    #[inline]
-    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
-        dot4(&self.value[i * self.n_cols..(i + 1) * self.n_cols], x)
-    }
-}
-
-/// Dot product with four partial sums (lane l sums the entries ≡ l mod 4, the
-/// tail after them), written over exact chunks so that it compiles to packed
-/// arithmetic without bounds checks.
-#[inline]
-fn dot4(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (a[..n].chunks_exact(4), b[..n].chunks_exact(4));
-    let tail = a.remainder().iter().zip(b.remainder());
-    let mut acc = [0.0; 4];
-    for (x, y) in a.zip(b) {
-        acc[0] += x[0] * y[0];
-        acc[1] += x[1] * y[1];
-        acc[2] += x[2] * y[2];
-        acc[3] += x[3] * y[3];
-    }
-    tail.fold((acc[0] + acc[1]) + (acc[2] + acc[3]), |s, (x, y)| s + x * y)
 }
 
 /// Rayleigh damping in modal space is diagonal: `α_M + α_K ω_j²` on the

@@ -17,6 +17,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::contact::StribeckFriction;
+use crate::model::dense_rows::DenseRows;
 use crate::model::support::{SupportLaw, SupportReaction};
 
 use super::geometry::WavySpringGeometry;
@@ -77,6 +78,8 @@ pub struct WavySpring {
     pub friction: StribeckFriction,
     /// Whether a dynamic degree of freedom is a rotation (for error scales).
     rotation: Vec<bool>,
+    /// `M⁻¹ K` by rows, for the right-hand side's product.
+    mass_inverse_stiffness_rows: DenseRows,
 }
 
 impl WavySpring {
@@ -116,12 +119,14 @@ impl WavySpring {
             let normal = [p[0] / r, p[1] / r];
             NodeContact { node, dofs: position(node), normal, tangent: [-normal[1], normal[0]] }
         };
+        let mass_inverse_stiffness = &mass_inverse * &stiffness;
         Ok(Self {
+            mass_inverse_stiffness_rows: DenseRows::from_dense(&mass_inverse_stiffness),
             race_contacts: race_nodes.iter().map(|&n| contact(n)).collect(),
             housing_contacts: housing_nodes.iter().map(|&n| contact(n)).collect(),
             geometry,
             reduction,
-            mass_inverse_stiffness: &mass_inverse * &stiffness,
+            mass_inverse_stiffness,
             stiffness,
             mass,
             mass_inverse,
@@ -208,13 +213,26 @@ impl SupportLaw for WavySpring {
         rates.copy_from_slice(qd);
         // q̈ = −M⁻¹K (q + α_K q̇) + M⁻¹ f_contact; the contact forces act on a few
         // nodes, so their part is a sum of M⁻¹'s columns.
-        let w = DVector::from_iterator(n, q.iter().zip(qd).map(|(a, b)| a + self.alpha_k * b));
-        let mut acc = nalgebra::DVectorViewMut::from_slice(accelerations, n);
-        acc.gemv(-1.0, &self.mass_inverse_stiffness, &w, 0.0);
+        let mut stack = [0.0; 96];
+        let mut heap = Vec::new();
+        let w: &mut [f64] = if n <= stack.len() {
+            &mut stack[..n]
+        } else {
+            heap.resize(n, 0.0);
+            &mut heap
+        };
+        for ((w, a), b) in w.iter_mut().zip(q).zip(qd) {
+            *w = a + self.alpha_k * b;
+        }
+        self.mass_inverse_stiffness_rows.mul_into(-1.0, w, accelerations);
+        let mut acc = accelerations;
         let mut on_race = [0.0; 2];
-        let push_column = |dof: usize, force: f64, acc: &mut nalgebra::DVectorViewMut<f64>| {
+        let columns = self.mass_inverse.as_slice();
+        let push_column = |dof: usize, force: f64, acc: &mut [f64]| {
             if force != 0.0 {
-                acc.axpy(force, &self.mass_inverse.column(dof), 1.0);
+                for (a, m) in acc.iter_mut().zip(&columns[dof * n..(dof + 1) * n]) {
+                    *a += force * m;
+                }
             }
         };
         for c in &self.race_contacts {
