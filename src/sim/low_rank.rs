@@ -310,24 +310,31 @@ impl SmallShift {
         self.pivots.clear();
         let a = &mut self.lu;
         for k in 0..r {
-            let p = (k..r).max_by(|&x, &y| a[x * r + k].abs().total_cmp(&a[y * r + k].abs())).unwrap_or(k);
+            // The largest |entry| of column k at or below the diagonal (the last of equals).
+            let mut p = k;
+            for x in k + 1..r {
+                if a[x * r + k].abs().total_cmp(&a[p * r + k].abs()) != std::cmp::Ordering::Less {
+                    p = x;
+                }
+            }
             self.pivots.push(p);
             if p != k {
-                for j in 0..r {
-                    a.swap(k * r + j, p * r + j);
-                }
+                let (top, bottom) = a.split_at_mut(p * r);
+                top[k * r..(k + 1) * r].swap_with_slice(&mut bottom[..r]);
             }
             let pivot = a[k * r + k];
             if pivot == 0.0 || !pivot.is_finite() {
                 self.singular = true;
                 return;
             }
-            for i in k + 1..r {
-                let l = a[i * r + k] / pivot;
-                a[i * r + k] = l;
+            let (upper, lower) = a.split_at_mut((k + 1) * r);
+            let row_k = &upper[k * r + k + 1..(k + 1) * r];
+            for row_i in lower.chunks_exact_mut(r) {
+                let l = row_i[k] / pivot;
+                row_i[k] = l;
                 if l != 0.0 {
-                    for j in k + 1..r {
-                        a[i * r + j] -= l * a[k * r + j];
+                    for (x, y) in row_i[k + 1..].iter_mut().zip(row_k) {
+                        *x -= l * y;
                     }
                 }
             }
