@@ -243,6 +243,25 @@ fn optuna_python() -> Result<PathBuf, String> {
     Err(format!("no Python with optuna among {candidates:?} (.ci/run installs it with pip into target/optuna-venv)"))
 }
 
+/// Runs `tests/optuna/check_export.py` on an export: Optuna must see
+/// `trials` trials with catcher's parameters and best trials. Returns false
+/// (printing why) where no Python has optuna.
+fn optuna_agrees(out_db: &Path, study: &str, expected: &Value, trials: usize, test: &str) -> bool {
+    let python = match optuna_python() {
+        Ok(p) => p,
+        Err(why) => {
+            eprintln!("SKIPPED the Optuna half of {test}: {why}");
+            return false;
+        }
+    };
+    let check = Command::new(&python).args(["tests/optuna/check_export.py", p(out_db), study, &expected.to_string()]).output().unwrap();
+    let log = format!("{}{}", String::from_utf8_lossy(&check.stdout), String::from_utf8_lossy(&check.stderr));
+    eprintln!("{log}");
+    assert!(check.status.success(), "optuna disagrees with catcher:\n{log}");
+    assert!(log.contains(&format!("optuna sees {trials} trials")), "{log}");
+    true
+}
+
 #[test]
 fn the_optuna_export_round_trips() {
     let dir = tempfile::tempdir().unwrap();
@@ -268,19 +287,51 @@ fn the_optuna_export_round_trips() {
     let params: Vec<(i64, Value)> = all["designs"].as_array().unwrap().iter().map(|d| (d["design_index"].as_i64().unwrap(), d["parameters"].clone())).collect();
     let expected = serde_json::json!({"front": front_designs, "params": params});
 
-    let python = match optuna_python() {
-        Ok(p) => p,
-        Err(why) => {
-            eprintln!("SKIPPED the Optuna half of the_optuna_export_round_trips: {why}");
-            return;
-        }
-    };
-    let check = Command::new(&python).args(["tests/optuna/check_export.py", p(&out_db), "sf-optuna", &expected.to_string()]).output().unwrap();
-    let log = format!("{}{}", String::from_utf8_lossy(&check.stdout), String::from_utf8_lossy(&check.stderr));
-    eprintln!("{log}");
-    assert!(check.status.success(), "optuna disagrees with catcher:\n{log}");
-    assert!(log.contains("optuna sees 4 trials"), "{log}");
+    if !optuna_agrees(&out_db, "sf-optuna", &expected, 4, "the_optuna_export_round_trips") {
+        return;
+    }
     assert_eq!(front_designs.len(), 1, "the limit leaves one design on the feasible front: {front_designs:?}");
+}
+
+/// A categorical design variable (the support type) reaches Optuna as a
+/// `CategoricalDistribution`, and a variable inactive under a trial's choice
+/// is absent from that trial, as in Optuna's conditional spaces.
+#[test]
+fn the_optuna_export_carries_a_categorical_choice() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = common::short_support_friction("choice-optuna", "0.02");
+    let start = text.find("[[design]]").unwrap();
+    let end = text.find("[doe]").unwrap();
+    let design = r#"[[design]]
+path = "bearing.support.type"
+choices = ["fixed", "spring"]
+
+[design.set]
+spring = ["bearing.support={ type = 'spring', stiffness_n_per_m = 1e8, damping_ns_per_m = 1e4 }"]
+
+[[design]]
+path = "bearing.support.stiffness_n_per_m"
+values = [5e7, 2e8]
+when = "spring"
+
+"#;
+    let study_text = format!("{}{design}{}", &text[..start], &text[end..]);
+    std::fs::create_dir_all(dir.path().join("cases")).unwrap();
+    std::fs::copy("studies/cases/ring-soft-mu035.toml", dir.path().join("cases/ring-soft-mu035.toml")).unwrap();
+    let study = dir.path().join("choice.toml");
+    std::fs::write(&study, study_text).unwrap();
+    let db = dir.path().join("c.db");
+    ok(&["study", "run", p(&study), "--db", p(&db), "--quiet"]);
+    let out_db = dir.path().join("optuna.db");
+    let out = ok(&["study", "export-optuna", "choice-optuna", "--db", p(&db), "--out", p(&out_db)]);
+    assert!(out.contains("3 trials (3 complete"), "{out}");
+    let front: Value = serde_json::from_str(&ok(&["pareto", "choice-optuna", "--db", p(&db), "--json"])).unwrap();
+    let front_designs: Vec<i64> = front["designs"].as_array().unwrap().iter().map(|e| e["design"]["design_index"].as_i64().unwrap()).collect();
+    let all: Value = serde_json::from_str(&ok(&["study", "show", "choice-optuna", "--db", p(&db), "--json", "--top", "100"])).unwrap();
+    let params: Vec<(i64, Value)> = all["designs"].as_array().unwrap().iter().map(|d| (d["design_index"].as_i64().unwrap(), d["parameters"].clone())).collect();
+    assert!(params.iter().any(|(_, ps)| ps.to_string().contains("\"fixed\"")), "{params:?}");
+    let expected = serde_json::json!({"front": front_designs, "params": params});
+    optuna_agrees(&out_db, "choice-optuna", &expected, 3, "the_optuna_export_carries_a_categorical_choice");
 }
 
 /// The generated scripts submitted for real to a one-node Slurm cluster

@@ -489,3 +489,81 @@ fn a_study_run_by_the_cli_is_served_from_the_same_store() {
     assert!(body.contains("not run by this server"), "{body}");
     assert_eq!(post(&s, "/studies/nobody/cancel", "").0, 404);
 }
+
+/// The service reads a multi-fidelity study as the CLI does: the truth by
+/// default, another level or `all` on request, and an unknown level is a 400
+/// naming the field.
+#[test]
+fn a_multi_fidelity_study_is_served_at_each_level() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("mf.db");
+    let study = dir.path().join("mf.toml");
+    let case = format!("{}/studies/cases/ring-soft-mu035.toml", env!("CARGO_MANIFEST_DIR"));
+    std::fs::write(
+        &study,
+        format!(
+            r#"[study]
+name = "mf-serve"
+base_case = "{case}"
+
+[[design]]
+path = "bearing.support.stiffness_n_per_m"
+min = 5e7
+max = 1e9
+log = true
+
+[[objective]]
+metric = "peak_contact_force_n"
+sense = "minimize"
+
+[[fidelity]]
+name = "short"
+set = ["drop.duration_s=0.01"]
+cost = 1
+
+[[fidelity]]
+name = "long"
+set = ["drop.duration_s=0.02"]
+cost = 3
+
+[optimizer]
+method = "bo"
+budget = 14
+"#
+        ),
+    )
+    .unwrap();
+    catcher(&["study", "optimize", study.to_str().unwrap(), "--db", db.to_str().unwrap(), "--quiet"]);
+    let s = Server::start(&db, &[]);
+    let d = db.to_str().unwrap();
+    let count = |v: &Value| v["designs"].as_array().map(Vec::len).unwrap_or_else(|| panic!("{v}"));
+    let mut sizes = Vec::new();
+    for (query, flag) in [("", None), ("?fidelity=long", Some("long")), ("?fidelity=short", Some("short")), ("?fidelity=all", Some("all"))] {
+        let served = get_json(&s, &format!("/studies/mf-serve/designs{query}"));
+        let mut args = vec!["study", "show", "mf-serve", "--db", d, "--json"];
+        if let Some(f) = flag {
+            args.extend(["--fidelity", f]);
+        }
+        let cli: Value = serde_json::from_str(&catcher(&args)).unwrap();
+        assert_eq!(served, cli, "designs{query}");
+        let axes = "x=peak_contact_force_n&y=max_deflection_ratio&all=true";
+        let pareto = get_json(&s, &format!("/studies/mf-serve/pareto?{axes}{}", query.replace('?', "&")));
+        let mut args = vec!["pareto", "mf-serve", "--db", d, "--json", "--all", "--x", "peak_contact_force_n", "--y", "max_deflection_ratio"];
+        if let Some(f) = flag {
+            args.extend(["--fidelity", f]);
+        }
+        assert_eq!(pareto, serde_json::from_str::<Value>(&catcher(&args)).unwrap(), "pareto{query}");
+        sizes.push(count(&served));
+    }
+    // The truth is the default; the levels partition the designs.
+    assert_eq!(sizes[0], sizes[1]);
+    assert!(sizes[1] >= 1 && sizes[2] > sizes[1], "{sizes:?}");
+    assert_eq!(sizes[3], sizes[1] + sizes[2]);
+    let runs = get_json(&s, "/studies/mf-serve/runs?fidelity=short");
+    assert_eq!(runs.as_array().unwrap().len(), sizes[2]);
+    let (code, body) = get(&s, "/studies/mf-serve/map?fidelity=medium");
+    assert_eq!(code, 400, "{body}");
+    let err: Value = serde_json::from_str(&body).unwrap();
+    assert_eq!(err["field"], "fidelity", "{err}");
+    assert!(err["error"].as_str().unwrap().contains("short, long"), "{err}");
+}

@@ -3,7 +3,10 @@
 //!
 //! One design point is one trial: its parameters are the design variables
 //! (Optuna `FloatDistribution`s over the variables' ranges, `log` where the
-//! study says so), its values the study's objectives after the robust
+//! study says so; a categorical variable a `CategoricalDistribution` of its
+//! choices, stored as the choice's index as Optuna stores it; a variable
+//! inactive under the trial's choice is absent, as Optuna's conditional
+//! spaces leave it), its values the study's objectives after the robust
 //! aggregate over the uncertain samples (what the optimiser judged), its user
 //! attributes every stored metric, and its `constraints` system attribute
 //! the constraint values as Optuna reads them (≤ 0 is feasible). A design
@@ -46,6 +49,9 @@ fn distributions(view: &StudyView) -> Result<Vec<(String, Value)>, StudyError> {
         .iter()
         .enumerate()
         .map(|(k, v)| {
+            if let Some(choices) = &v.choices {
+                return Ok((v.path.clone(), json!({"name": "CategoricalDistribution", "attributes": {"choices": choices}})));
+            }
             let levels = v.levels_checked(&format!("design[{k}]"), false).unwrap_or_default();
             let (mut low, mut high) = match (v.min, v.max) {
                 (Some(lo), Some(hi)) => (lo, hi),
@@ -188,7 +194,11 @@ pub fn export_optuna(view: &StudyView, out: &Path, replace: bool) -> Result<Optu
             .await
             .map_err(err)?;
             for (path, dist) in &dists {
-                let Some(v) = d.parameters.get(path) else { continue };
+                let value = match dist["attributes"]["choices"].as_array() {
+                    Some(choices) => d.parameters.choice(path).and_then(|c| choices.iter().position(|x| x == c)).map(|i| i as f64),
+                    None => d.parameters.get(path),
+                };
+                let Some(v) = value else { continue };
                 sqlx::query("INSERT INTO trial_params (trial_id, param_name, param_value, distribution_json) VALUES (?, ?, ?, ?)")
                     .bind(trial_id)
                     .bind(path)

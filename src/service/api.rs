@@ -159,16 +159,30 @@ pub async fn delete_study(State(state): AppStateRef, Path(name): Path<String>) -
     Ok(StatusCode::NO_CONTENT)
 }
 
+/// The study's view at one fidelity level, as the CLI's `--fidelity`: none
+/// given, the truth (the highest level); `all`, every level; else the level
+/// of that name. An unknown level is a 400 naming the field.
+async fn view_at(state: &AppState, name: &str, fidelity: Option<&str>) -> ApiResult<StudyView> {
+    let mut view = StudyView::read(&state.store, name).await?;
+    view.select_fidelity(fidelity).map_err(|e| match e {
+        crate::study::StudyError::Query(m) => ApiError::bad_request("fidelity", m.trim_start_matches("--fidelity: ").to_string()),
+        other => other.into(),
+    })?;
+    Ok(view)
+}
+
 #[derive(Debug, Deserialize, IntoParams)]
 pub struct DesignsQuery {
     /// How many designs, best first (default: all).
     pub top: Option<usize>,
+    /// Fidelity level of a multi-fidelity study (default: the truth; `all`: every level).
+    pub fidelity: Option<String>,
 }
 
 #[utoipa::path(get, path = "/studies/{name}/designs", tag = "results", params(("name" = String, Path, description = "Study name"), DesignsQuery),
     responses((status = 200, description = "As `catcher study show NAME --json --top N`", body = Object), (status = 404, body = ErrorBody)))]
 pub async fn designs(State(state): AppStateRef, Path(name): Path<String>, Query(q): Query<DesignsQuery>) -> ApiResult<Json<Value>> {
-    let view = StudyView::read(&state.store, &name).await?;
+    let view = view_at(&state, &name, q.fidelity.as_deref()).await?;
     let top = q.top.unwrap_or(view.designs.len());
     Ok(Json(view.show_json(top)))
 }
@@ -177,12 +191,14 @@ pub async fn designs(State(state): AppStateRef, Path(name): Path<String>, Query(
 pub struct RunsQuery {
     /// Only the runs of this design.
     pub design: Option<i64>,
+    /// Fidelity level of a multi-fidelity study (default: the truth; `all`: every level).
+    pub fidelity: Option<String>,
 }
 
 #[utoipa::path(get, path = "/studies/{name}/runs", tag = "results", params(("name" = String, Path, description = "Study name"), RunsQuery),
     responses((status = 200, description = "Runs with status, parameters and metrics", body = [Object]), (status = 404, body = ErrorBody)))]
 pub async fn study_runs(State(state): AppStateRef, Path(name): Path<String>, Query(q): Query<RunsQuery>) -> ApiResult<Json<Value>> {
-    let view = StudyView::read(&state.store, &name).await?;
+    let view = view_at(&state, &name, q.fidelity.as_deref()).await?;
     let runs: Vec<_> = view.runs.iter().filter(|r| q.design.is_none_or(|d| r.design_index == d)).collect();
     Ok(Json(serde_json::to_value(runs).map_err(ApiError::internal)?))
 }
@@ -196,12 +212,14 @@ pub struct ParetoQuery {
     /// Include dominated and infeasible designs.
     #[serde(default)]
     pub all: bool,
+    /// Fidelity level of a multi-fidelity study (default: the truth; `all`: every level).
+    pub fidelity: Option<String>,
 }
 
 #[utoipa::path(get, path = "/studies/{name}/pareto", tag = "results", params(("name" = String, Path, description = "Study name"), ParetoQuery),
     responses((status = 200, description = "As `catcher pareto NAME --json`", body = Object), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn pareto(State(state): AppStateRef, Path(name): Path<String>, Query(q): Query<ParetoQuery>) -> ApiResult<Json<Value>> {
-    let view = StudyView::read(&state.store, &name).await?;
+    let view = view_at(&state, &name, q.fidelity.as_deref()).await?;
     let p = view.pareto(q.x.as_deref(), q.y.as_deref(), ["x", "y"])?;
     Ok(Json(view.pareto_json(&p, q.all)))
 }
@@ -219,7 +237,7 @@ pub async fn pareto_png(state: AppStateRef, name: Path<String>, q: Query<ParetoQ
 }
 
 async fn pareto_plot(State(state): AppStateRef, Path(name): Path<String>, Query(q): Query<ParetoQuery>, ext: &'static str) -> ApiResult<Response> {
-    let view = StudyView::read(&state.store, &name).await?;
+    let view = view_at(&state, &name, q.fidelity.as_deref()).await?;
     let p = view.pareto(q.x.as_deref(), q.y.as_deref(), ["x", "y"])?;
     render(&format!("pareto.{ext}"), move |dir| crate::report::write_pareto_plot(dir, &name, &p.entries, p.x.0, p.y.0).map(|_| ())).await
 }
@@ -230,6 +248,8 @@ pub struct MapQuery {
     pub x: Option<String>,
     /// Parameter on the y axis (default: the second design variable, else the first uncertain one).
     pub y: Option<String>,
+    /// Fidelity level of a multi-fidelity study (default: the truth; `all`: every level).
+    pub fidelity: Option<String>,
 }
 
 fn map_axes(view: &StudyView, q: &MapQuery) -> ApiResult<(String, String)> {
@@ -243,7 +263,7 @@ fn map_axes(view: &StudyView, q: &MapQuery) -> ApiResult<(String, String)> {
 #[utoipa::path(get, path = "/studies/{name}/map", tag = "results", params(("name" = String, Path, description = "Study name"), MapQuery),
     responses((status = 200, description = "As map.json of `catcher map NAME --x X --y Y`", body = Object), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn map(State(state): AppStateRef, Path(name): Path<String>, Query(q): Query<MapQuery>) -> ApiResult<Json<Value>> {
-    let view = StudyView::read(&state.store, &name).await?;
+    let view = view_at(&state, &name, q.fidelity.as_deref()).await?;
     let (x, y) = map_axes(&view, &q)?;
     Ok(Json(serde_json::to_value(view.map(&x, &y)?).map_err(ApiError::internal)?))
 }
@@ -251,7 +271,7 @@ pub async fn map(State(state): AppStateRef, Path(name): Path<String>, Query(q): 
 #[utoipa::path(get, path = "/studies/{name}/map.csv", tag = "results", params(("name" = String, Path, description = "Study name"), MapQuery),
     responses((status = 200, content_type = "text/csv", description = "As map.csv of `catcher map`", body = String), (status = 400, body = ErrorBody)))]
 pub async fn map_csv_file(State(state): AppStateRef, Path(name): Path<String>, Query(q): Query<MapQuery>) -> ApiResult<Response> {
-    let view = StudyView::read(&state.store, &name).await?;
+    let view = view_at(&state, &name, q.fidelity.as_deref()).await?;
     let (x, y) = map_axes(&view, &q)?;
     let csv = map_csv(&view.map(&x, &y)?);
     Ok(([(header::CONTENT_TYPE, "text/csv; charset=utf-8"), (header::CONTENT_DISPOSITION, "attachment; filename=\"map.csv\"")], csv).into_response())
@@ -270,7 +290,7 @@ pub async fn map_png(state: AppStateRef, name: Path<String>, q: Query<MapQuery>)
 }
 
 async fn map_plot(State(state): AppStateRef, Path(name): Path<String>, Query(q): Query<MapQuery>, ext: &'static str) -> ApiResult<Response> {
-    let view = StudyView::read(&state.store, &name).await?;
+    let view = view_at(&state, &name, q.fidelity.as_deref()).await?;
     let (x, y) = map_axes(&view, &q)?;
     let grid = view.map(&x, &y)?;
     let fields = view.map_fields(&grid);

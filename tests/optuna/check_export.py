@@ -23,8 +23,13 @@ by_index = {t.user_attrs["design_index"]: t for t in trials}
 for index, params in expected["params"]:
     t = by_index[index]
     assert t.state == optuna.trial.TrialState.COMPLETE, (index, t.state)
+    assert sorted(t.params) == sorted(path for path, _ in params), (index, t.params, params)
     for path, value in params:
         got = t.params[path]
+        if isinstance(value, str):
+            # A categorical variable: Optuna gives back the choice itself.
+            assert got == value and value in t.distributions[path].choices, (index, path, got, value)
+            continue
         assert math.isclose(got, value, rel_tol=1e-12), (index, path, got, value)
         assert t.distributions[path].low <= got <= t.distributions[path].high
 best = sorted(t.user_attrs["design_index"] for t in study.best_trials)
