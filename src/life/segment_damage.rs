@@ -229,8 +229,6 @@ impl InnerRaceDamage {
         }
         for &k in &self.touched {
             self.segments[k].push(t, self.now[k], curves);
-        }
-        for &k in &self.touched {
             self.now[k] = 0.0;
         }
         std::mem::swap(&mut self.loaded, &mut self.touched);

@@ -12,10 +12,10 @@
 //! 5. **rotor** — `η̈ = Φᵀ F − C_m η̇ − Ω Gₘ η̇ − Λ η` (eq. 28 in modal form), with
 //!    `C_m = diag(α_M + α_K ω_j²)` on the elastic modes and 0 on the rigid-body modes.
 
-use crate::model::dense_rows::{DenseRows, dot4};
 use crate::model::amb::MagneticBearing;
 use crate::model::bearing::AuxBearing;
 use crate::model::component::{Component, ContactReport, RotorPort, StiffTerm};
+use crate::model::dense_rows::{DenseRows, dot4};
 use crate::model::rotor::{Dof, Imbalance, LinearSupport, RayleighDamping, Rotor, dof_index};
 
 use crate::model::modal_basis::ModalBasis;

@@ -225,7 +225,6 @@ impl SupportLaw for WavySpring {
             *w = a + self.alpha_k * b;
         }
         self.mass_inverse_stiffness_rows.mul_into(-1.0, w, accelerations);
-        let mut acc = accelerations;
         let mut on_race = [0.0; 2];
         let columns = self.mass_inverse.as_slice();
         let push_column = |dof: usize, force: f64, acc: &mut [f64]| {
@@ -242,7 +241,7 @@ impl SupportLaw for WavySpring {
             }
             for k in 0..2 {
                 let force = cf.normal * c.normal[k] + cf.friction * c.tangent[k];
-                push_column(c.dofs[k], force, &mut acc);
+                push_column(c.dofs[k], force, accelerations);
                 on_race[k] -= force;
             }
         }
@@ -252,7 +251,7 @@ impl SupportLaw for WavySpring {
                 continue;
             }
             for k in 0..2 {
-                push_column(c.dofs[k], -cf.normal * c.normal[k] + cf.friction * c.tangent[k], &mut acc);
+                push_column(c.dofs[k], -cf.normal * c.normal[k] + cf.friction * c.tangent[k], accelerations);
             }
         }
         SupportReaction::force(on_race)
