@@ -9,7 +9,7 @@ use crate::model::contact::{LineContact, PointContact, ShaftRaceContact, Stribec
 use crate::model::material::Material;
 use crate::model::rotor::{Disk, Imbalance, LinearSupport, RayleighDamping, Rotor, TimoshenkoElement};
 use crate::model::support::{LinearMount, Support};
-use crate::sim::{Dopri5, DropModel, Integrator, ROS2, ROS34PW2, Rk4, RosenbrockW, SolverSettings};
+use crate::sim::{Dopri5, DropModel, ImexArk, Integrator, ROS2, ROS34PW2, Rk4, RosenbrockW, SolverSettings};
 
 /// Default tolerances against a DOPRI5 reference at 1e-8 (docs/validation.md,
 /// "Integrators"): DOPRI5 at 1e-7 holds peak force, whirl-phase mean force and
@@ -18,6 +18,7 @@ use crate::sim::{Dopri5, DropModel, Integrator, ROS2, ROS34PW2, Rk4, RosenbrockW
 /// bouncing ring-fixed-mu010 (peak force +3.8 %, converged at 1e-7).
 pub const DOPRI5_TOLERANCE: f64 = 1e-7;
 pub const ROS34PW2_TOLERANCE: f64 = 3e-6;
+pub const ARK436_TOLERANCE: f64 = 1e-7;
 pub const ROS2_TOLERANCE: f64 = 1e-4;
 
 use super::bearing_catalogue::{self, BallGeometry};
@@ -171,6 +172,12 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
         Method::Rk4 => Integrator::Rk4(Rk4 { step: positive("solver.rk4_step_s", s.rk4_step_s)? }),
         Method::Ros34pw2 => rosenbrock(ROS34PW2, ROS34PW2_TOLERANCE)?,
         Method::Ros2 => rosenbrock(ROS2, ROS2_TOLERANCE)?,
+        Method::Ark436 => Integrator::ImexArk(ImexArk {
+            tolerance: tolerance(ARK436_TOLERANCE)?,
+            max_step: positive("solver.max_step_s", s.max_step_s)?,
+            jacobian_reuse_steps: s.jacobian_reuse_steps as usize,
+            ..ImexArk::default()
+        }),
     };
     let settings = SolverSettings {
         integrator,

@@ -915,6 +915,9 @@ pub enum Method {
     Ros34pw2,
     /// Linearly implicit Rosenbrock-W 2(1), the same stiff terms implicit.
     Ros2,
+    /// Additive Runge–Kutta 4(3) (IMEX): the rotor–bearing contacts' normal
+    /// force and friction slope implicit, everything else explicit.
+    Ark436,
 }
 
 /// Integrator settings.

@@ -99,6 +99,14 @@ pub struct StiffTerm {
     pub rates: [(usize, f64); STIFF_TERM_ENTRIES],
 }
 
+impl StiffTerm {
+    /// Whether the force acts on the rotor or depends on its motion (a shaft
+    /// contact), as against one among the component's own states.
+    pub fn reaches_rotor(&self) -> bool {
+        self.port_force != [0.0; 2] || self.spin_torque != 0.0 || self.d_position != [0.0; 2] || self.d_velocity != [0.0; 2] || self.d_spin != 0.0
+    }
+}
+
 /// The component contract.
 pub trait Component {
     /// Name given in the case (e.g. `left`).

@@ -5,6 +5,7 @@
 
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
 use super::onset::OnsetLocator;
+use super::stage_sum::combine;
 use super::step_control::{PiController, retry_after_failure};
 
 /// Settings of the adaptive integrator.
@@ -67,6 +68,7 @@ impl Dopri5 {
         let mut y_stage = vec![0.0; n];
         let mut y_new = vec![0.0; n];
         let mut err_vec = vec![0.0; n];
+        let zero = vec![0.0; n];
         let n_ev = sys.n_events();
         let (mut ev_old, mut ev_new) = (vec![0.0; n_ev], vec![0.0; n_ev]);
         sys.events(&y, &mut ev_old);
@@ -81,29 +83,26 @@ impl Dopri5 {
         while t < t_end {
             let h_try = h.min(self.max_step).min(t_end - t);
             for s in 1..7 {
-                y_stage.copy_from_slice(&y);
-                for (j, kj) in k.iter().enumerate().take(s) {
+                let (done, rest) = k.split_at_mut(s);
+                let mut terms: [(f64, &[f64]); 6] = [(0.0, &[]); 6];
+                let mut used = 0;
+                for (j, kj) in done.iter().enumerate() {
                     let a = h_try * A[s][j];
                     if a != 0.0 {
-                        for (ys, kv) in y_stage.iter_mut().zip(kj) {
-                            *ys += a * kv;
-                        }
+                        terms[used] = (a, kj);
+                        used += 1;
                     }
                 }
-                let (_, rest) = k.split_at_mut(s);
+                combine(&y, &terms[..used], &mut y_stage);
                 sys.rhs(t + C[s] * h_try, &y_stage, &mut rest[0]);
             }
             stats.rhs_evaluations += 6;
             // Stage 7 is evaluated at the 5th-order solution (FSAL), so y_stage holds y_new.
             y_new.copy_from_slice(&y_stage);
 
-            // The embedded error Σ E_s k_s, summed stage by stage over contiguous rows.
-            err_vec.fill(0.0);
-            for (s, ks) in k.iter().enumerate() {
-                for (e, kv) in err_vec.iter_mut().zip(ks) {
-                    *e += E[s] * kv;
-                }
-            }
+            // The embedded error Σ E_s k_s (E_1 = 0).
+            let terms: [(f64, &[f64]); 6] = [(E[0], &k[0]), (E[2], &k[2]), (E[3], &k[3]), (E[4], &k[4]), (E[5], &k[5]), (E[6], &k[6])];
+            combine(&zero, &terms, &mut err_vec);
             let mut err2 = 0.0;
             for i in 0..n {
                 let sc = self.tolerance * (scales[i] + y[i].abs().max(y_new[i].abs()));

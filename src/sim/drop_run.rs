@@ -7,6 +7,7 @@ use crate::life::{DamageReport, DamageTracker, damage_tracker};
 use crate::model::component::{Component, ContactReport, RotorPort};
 
 use super::dopri5::Dopri5;
+use super::imex_ark::ImexArk;
 use super::drop_system::{DropModel, DropSystem};
 use super::ode::{Control, IntegrationError, IntegrationStats, Step, StepObserver};
 use super::rk4::Rk4;
@@ -22,6 +23,7 @@ pub enum Integrator {
     Dopri5(Dopri5),
     Rk4(Rk4),
     RosenbrockW(RosenbrockW),
+    ImexArk(ImexArk),
 }
 
 impl Integrator {
@@ -38,6 +40,7 @@ impl Integrator {
             Integrator::Dopri5(d) => d.integrate(sys, t0, y0, t_end, observer),
             Integrator::Rk4(r) => r.integrate(sys, t0, y0, t_end, observer),
             Integrator::RosenbrockW(r) => r.integrate(sys, t0, y0, t_end, observer),
+            Integrator::ImexArk(a) => a.integrate(sys, t0, y0, t_end, observer),
         }
     }
 
@@ -47,6 +50,7 @@ impl Integrator {
             Integrator::Dopri5(_) => "dopri5",
             Integrator::Rk4(_) => "rk4",
             Integrator::RosenbrockW(r) => r.tableau.name,
+            Integrator::ImexArk(_) => ImexArk::NAME,
         }
     }
 }

@@ -6,19 +6,24 @@ mod dopri5;
 mod drop_run;
 mod drop_system;
 mod history_table;
+mod imex_ark;
 mod low_rank;
 mod ode;
 mod onset;
 mod rk4;
 mod rosenbrock;
+mod stage_sum;
 mod step_control;
 mod summary;
+#[cfg(test)]
+mod test_systems;
 mod whirl;
 
 pub use dopri5::Dopri5;
 pub use drop_run::{BearingSnapshot, DropResult, HistoryRecord, Integrator, SolverSettings, WHIRL_WINDOW, run_drop, simulate_drop};
 pub use drop_system::{DropModel, DropSystem};
 pub use history_table::history_table;
+pub use imex_ark::ImexArk;
 pub use low_rank::{LowRankJacobian, ShiftedSolve};
 pub use crate::model::modal_basis::ModalBasis;
 pub use ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver};

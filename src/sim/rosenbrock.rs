@@ -286,52 +286,7 @@ fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// `ẍ + c ẋ + ω² x = 0` as `[x, v]`: a linear oscillator with a stiff damper.
-    /// The damper is the rank-one stiff term `u vᵀ` with `u = e_v`, `v = −c e_v`;
-    /// `t_factor` scales the T handed to the integrator (1: exact).
-    struct StiffDamper {
-        c: f64,
-        omega: f64,
-        t_factor: f64,
-    }
-    impl OdeSystem for StiffDamper {
-        fn dim(&self) -> usize {
-            2
-        }
-        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-            dy[0] = y[1];
-            dy[1] = -self.c * y[1] - self.omega * self.omega * y[0];
-        }
-        fn scales(&self) -> Vec<f64> {
-            vec![1.0, 1.0]
-        }
-        fn stiff_jacobian(&self, _t: f64, _y: &[f64], jac: &mut LowRankJacobian) {
-            if self.t_factor != 0.0 {
-                jac.push_sparse([(1, 1.0)], [(1, -self.c * self.t_factor)]);
-            }
-        }
-    }
-
-    /// Eigenvalues (slow, fast) of the overdamped oscillator.
-    fn eigenvalues(sys: &StiffDamper) -> (f64, f64) {
-        let d = (0.25 * sys.c * sys.c - sys.omega * sys.omega).sqrt();
-        (-0.5 * sys.c + d, -0.5 * sys.c - d)
-    }
-
-    /// Closed form of the overdamped oscillator from x = 1, v = 0.
-    fn exact(sys: &StiffDamper, t: f64) -> f64 {
-        let (l1, l2) = eigenvalues(sys);
-        (l2 * (l1 * t).exp() - l1 * (l2 * t).exp()) / (l2 - l1)
-    }
-
-    struct Last(Vec<f64>);
-    impl StepObserver for Last {
-        fn observe(&mut self, s: &Step) -> Control {
-            self.0 = s.y1.to_vec();
-            Control::Continue
-        }
-    }
+    use crate::sim::test_systems::{Last, StiffDamper, exact, stiff_damper_at_large_steps};
 
     /// Fixed steps of size h: the error control never rejects (huge tolerance)
     /// and the step never grows past `max_step`.
@@ -378,25 +333,11 @@ mod tests {
 
     #[test]
     fn a_stiff_damper_in_t_is_stable_at_steps_far_beyond_the_explicit_limit() {
-        // c = 1e6 1/s: an explicit method needs h < ~3e-6 s. With the damper in T,
-        // 1000× that step is stable and the slow mode (λ ≈ −ω²/c) is followed,
-        // started on it (from rest, the first step's error in the 1 µs boundary
-        // layer is O(h), a known order reduction that then decays with the mode).
-        let stiff = StiffDamper { c: 1e6, omega: 1e3, t_factor: 1.0 };
-        let h = 2e-3;
-        let (slow, _) = eigenvalues(&stiff);
-        let method = RosenbrockW { tolerance: 1e12, max_step: h, initial_step: h, ..RosenbrockW::default() };
-        let mut last = Last(vec![]);
-        method.integrate(&stiff, 0.0, &[1.0, slow], 2.0, &mut last).unwrap();
-        let rel = (last.0[0] / (slow * 2.0).exp() - 1.0).abs();
+        // c·h = 2000: with the damper in T the slow mode is followed; without, the step diverges.
+        let (rel, blew_up) = stiff_damper_at_large_steps(|sys, y0, t_end, h, last| {
+            RosenbrockW { tolerance: 1e12, max_step: h, initial_step: h, ..RosenbrockW::default() }.integrate(sys, 0.0, y0, t_end, last)
+        });
         assert!(rel < 5e-6, "relative error {rel}");
-        // The same step without T diverges: the implicitness is what buys it.
-        let explicit = StiffDamper { t_factor: 0.0, ..stiff };
-        let mut last = Last(vec![]);
-        let blew_up = match method.integrate(&explicit, 0.0, &[1.0, slow], 0.02, &mut last) {
-            Err(_) => true,
-            Ok(_) => !last.0[0].is_finite() || last.0[0].abs() > 1e6,
-        };
         assert!(blew_up, "explicit treatment of c h = 2000 must not be stable");
     }
 

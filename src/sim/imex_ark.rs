@@ -1,0 +1,359 @@
+//! Additive (IMEX) Runge–Kutta ARK4(3)6L[2]SA of Kennedy & Carpenter (2003,
+//! *Appl. Numer. Math.* 44, 139–181): a six-stage explicit method for the
+//! system and an L-stable, stiffly accurate ESDIRK (γ = 1/4) for its stiff
+//! low-rank part, fourth order with a third-order embedded estimate.
+//!
+//! The split is linear and frozen over a step: with the stiff Jacobian
+//! `T = Σ u_k v_kᵀ` of the system's *coupling* terms
+//! ([`OdeSystem::coupling_stiff_jacobian`]: the rotor–bearing contacts' normal
+//! force and friction slope, eq. 25),
+//!
+//!   f(y) = [f(y) − T (y − y_n)] + T (y − y_n),
+//!
+//! the first part explicit, the second implicit. The additive method keeps
+//! its order for any T (the coupling conditions hold for any split), and each
+//! implicit stage is one linear solve with `W = I − hγT` by the
+//! Sherman–Morrison–Woodbury identity in the r-dimensional space of the terms.
+//!
+//! Where ROS34PW2 (a third-order W-method, every stiff term implicit) has to
+//! resolve the balls' radial ringing with its own third-order accuracy, this
+//! method leaves everything but the coupling terms to a fourth-order explicit
+//! scheme, as DOPRI5 does, and only removes the friction slope's stability
+//! limit that holds DOPRI5's step in the whirl phase.
+
+use super::low_rank::{LowRankJacobian, SmallShift};
+use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
+use super::onset::OnsetLocator;
+use super::stage_sum::combine;
+use super::step_control::{PiController, retry_after_failure};
+
+const STAGES: usize = 6;
+const GAMMA: f64 = 0.25;
+
+/// Explicit tableau a^E (ARK4(3)6L[2]SA-ERK).
+const A_E: [[f64; STAGES]; STAGES] = [
+    [0.0; STAGES],
+    [0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [13861.0 / 62500.0, 6889.0 / 62500.0, 0.0, 0.0, 0.0, 0.0],
+    [
+        -116923316275.0 / 2393684061468.0,
+        -2731218467317.0 / 15368042101831.0,
+        9408046702089.0 / 11113171139209.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        -451086348788.0 / 2902428689909.0,
+        -2682348792572.0 / 7519795681897.0,
+        12662868775082.0 / 11960479115383.0,
+        3355817975965.0 / 11060851509271.0,
+        0.0,
+        0.0,
+    ],
+    [
+        647845179188.0 / 3216320057751.0,
+        73281519250.0 / 8382639484533.0,
+        552539513391.0 / 3454668386233.0,
+        3354512671639.0 / 8306763924573.0,
+        4040.0 / 17871.0,
+        0.0,
+    ],
+];
+
+/// Implicit tableau a^I (ARK4(3)6L[2]SA-ESDIRK), diagonal γ after the explicit first stage.
+const A_I: [[f64; STAGES]; STAGES] = [
+    [0.0; STAGES],
+    [0.25, 0.25, 0.0, 0.0, 0.0, 0.0],
+    [8611.0 / 62500.0, -1743.0 / 31250.0, 0.25, 0.0, 0.0, 0.0],
+    [5012029.0 / 34652500.0, -654441.0 / 2922500.0, 174375.0 / 388108.0, 0.25, 0.0, 0.0],
+    [15267082809.0 / 155376265600.0, -71443401.0 / 120774400.0, 730878875.0 / 902184768.0, 2285395.0 / 8070912.0, 0.25, 0.0],
+    [82889.0 / 524892.0, 0.0, 15625.0 / 83664.0, 69875.0 / 102672.0, -2260.0 / 8211.0, 0.25],
+];
+
+/// Abscissae, shared by both tableaux.
+const C: [f64; STAGES] = [0.0, 0.5, 83.0 / 250.0, 31.0 / 50.0, 17.0 / 20.0, 1.0];
+
+/// Weights, shared by both tableaux (the implicit part is stiffly accurate: its last row).
+const B: [f64; STAGES] = [82889.0 / 524892.0, 0.0, 15625.0 / 83664.0, 69875.0 / 102672.0, -2260.0 / 8211.0, 0.25];
+
+/// Embedded third-order weights.
+const B_HAT: [f64; STAGES] =
+    [4586570599.0 / 29645900160.0, 0.0, 178811875.0 / 945068544.0, 814220225.0 / 1159782912.0, -3700637.0 / 11593932.0, 61727.0 / 225920.0];
+
+/// Settings of the IMEX integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImexArk {
+    /// Relative tolerance; the absolute tolerance of state i is `tolerance × scale_i`.
+    pub tolerance: f64,
+    /// Largest step, s.
+    pub max_step: f64,
+    /// First step tried, s.
+    pub initial_step: f64,
+    /// Smallest step before giving up, s.
+    pub min_step: f64,
+    /// Largest normalised event overshoot accepted at an onset (event units).
+    pub onset_tolerance: f64,
+    /// Accepted steps one T serves; refreshed at once when a contact opens or closes.
+    pub jacobian_reuse_steps: usize,
+}
+
+impl Default for ImexArk {
+    fn default() -> Self {
+        Self { tolerance: 1e-7, max_step: 5e-5, initial_step: 1e-7, min_step: 1e-14, onset_tolerance: 1e-3, jacobian_reuse_steps: 3 }
+    }
+}
+
+impl ImexArk {
+    pub const NAME: &'static str = "ark436";
+
+    /// Integrates from `t0` to `t_end`, handing every accepted step to `observer`.
+    pub fn integrate<S: OdeSystem, O: StepObserver>(
+        &self,
+        sys: &S,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+        observer: &mut O,
+    ) -> Result<IntegrationStats, IntegrationError> {
+        let n = sys.dim();
+        let scales = sys.scales();
+        let mut stats = IntegrationStats { t_end: t0, ..Default::default() };
+        let mut y = y0.to_vec();
+        // f at the stages; f[0] is f(y_n), carried over from the last accepted step.
+        let mut f: Vec<Vec<f64>> = vec![vec![0.0; n]; STAGES];
+        let mut f_new = vec![0.0; n];
+        let (mut y_stage, mut y_new, mut err_vec) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let zero = vec![0.0; n];
+        let mut jac = LowRankJacobian::new(n);
+        let n_ev = sys.n_events();
+        let (mut ev_old, mut ev_new) = (vec![0.0; n_ev], vec![0.0; n_ev]);
+        let mut onset = OnsetLocator::new(n, n_ev, self.onset_tolerance);
+        sys.events(&y, &mut ev_old);
+        let mut control = PiController::new(4.0);
+
+        let mut t = t0;
+        sys.rhs(t, &y, &mut f[0]);
+        stats.rhs_evaluations += 1;
+        let mut h = self.initial_step.min(self.max_step);
+        let mut jacobian_fresh = false;
+        let mut jacobian_age = 0usize;
+        // The stiff terms' algebra in their r-dimensional space: C = VᵀU,
+        // q_j = V f_j, and z_j = V Z_j, where T Z_j = U z_j is stage j's implicit part.
+        let mut coupling = nalgebra::DMatrix::<f64>::zeros(0, 0);
+        let mut coupling_rows: Vec<f64> = Vec::new();
+        let mut q: Vec<Vec<f64>> = vec![Vec::new(); STAGES];
+        let mut z: Vec<Vec<f64>> = vec![Vec::new(); STAGES];
+        let (mut c, mut p, mut w) = (Vec::new(), Vec::new(), Vec::new());
+        let mut small = SmallShift::default();
+
+        while t < t_end {
+            let h_try = h.min(self.max_step).min(t_end - t);
+            if !jacobian_fresh {
+                jac.clear();
+                sys.coupling_stiff_jacobian(t, &y, &mut jac);
+                jacobian_fresh = true;
+                jacobian_age = 0;
+                coupling = jac.coupling();
+                let r = jac.rank();
+                coupling_rows.clear();
+                for a in 0..r {
+                    coupling_rows.extend((0..r).map(|b| coupling[(a, b)]));
+                }
+                for v in q.iter_mut().chain(z.iter_mut()).chain([&mut c, &mut p, &mut w]) {
+                    v.resize(r, 0.0);
+                }
+            }
+            let r = jac.rank();
+            small.refactor(&coupling, h_try * GAMMA);
+            let mut singular = small.is_singular();
+            if r > 0 {
+                jac.project(&f[0], &mut q[0]);
+                z[0].fill(0.0);
+            }
+            for i in 1..STAGES {
+                let (done, rest) = f.split_at_mut(i);
+                let mut terms: [(f64, &[f64]); STAGES] = [(0.0, &[]); STAGES];
+                let mut used = 0;
+                for (j, fj) in done.iter().enumerate() {
+                    let a = h_try * A_E[i][j];
+                    if a != 0.0 {
+                        terms[used] = (a, fj);
+                        used += 1;
+                    }
+                }
+                combine(&y, &terms[..used], &mut y_stage);
+                if r > 0 {
+                    // c = Σ (a^I − a^E) z_j, p = V R = h Σ a^E q_j + h C c, z_i = S⁻¹ p,
+                    // Y_i = y + h Σ a^E f_j + U (h c + hγ z_i).
+                    c.fill(0.0);
+                    p.fill(0.0);
+                    for j in 0..i {
+                        let (ai, ae) = (A_I[i][j], A_E[i][j]);
+                        for a in 0..r {
+                            c[a] += (ai - ae) * z[j][a];
+                            p[a] += h_try * ae * q[j][a];
+                        }
+                    }
+                    for (pa, row) in p.iter_mut().zip(coupling_rows.chunks_exact(r)) {
+                        *pa += h_try * row.iter().zip(&c).map(|(x, y)| x * y).sum::<f64>();
+                    }
+                    let (zi, _) = z[i..].split_first_mut().expect("stage in range");
+                    zi.copy_from_slice(&p);
+                    singular |= !small.solve_in_place(zi);
+                    for a in 0..r {
+                        w[a] = h_try * c[a] + h_try * GAMMA * zi[a];
+                    }
+                    jac.expand_add(&w, &mut y_stage);
+                }
+                sys.rhs(t + C[i] * h_try, &y_stage, &mut rest[0]);
+                stats.rhs_evaluations += 1;
+                if r > 0 {
+                    jac.project(&rest[0], &mut q[i]);
+                }
+            }
+
+            // y_{n+1} = y + h Σ b_i f_i (both parts share b), error h Σ (b_i − b̂_i) f_i.
+            let sol: [(f64, &[f64]); 5] = [(h_try * B[0], &f[0]), (h_try * B[2], &f[2]), (h_try * B[3], &f[3]), (h_try * B[4], &f[4]), (h_try * B[5], &f[5])];
+            combine(&y, &sol, &mut y_new);
+            let e = |s: usize| h_try * (B[s] - B_HAT[s]);
+            let est: [(f64, &[f64]); 5] = [(e(0), &f[0]), (e(2), &f[2]), (e(3), &f[3]), (e(4), &f[4]), (e(5), &f[5])];
+            combine(&zero, &est, &mut err_vec);
+            let mut err2 = 0.0;
+            for i in 0..n {
+                let sc = self.tolerance * (scales[i] + y[i].abs().max(y_new[i].abs()));
+                err2 += (err_vec[i] / sc).powi(2);
+            }
+            let err = (err2 / n as f64).sqrt();
+
+            let finite = !singular && all_finite(&y_new);
+            if !finite || !err.is_finite() || err > 1.0 {
+                h = retry_after_failure(&mut control, h_try, err, finite, self.min_step, t, &mut stats)?;
+                continue;
+            }
+
+            // f at the new point: the Hermite interpolant's end slope and the next step's first stage.
+            sys.rhs(t + h_try, &y_new, &mut f_new);
+            stats.rhs_evaluations += 1;
+
+            if n_ev > 0 {
+                sys.events(&y_new, &mut ev_new);
+                let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &f[0], f1: &f_new };
+                if let Some(h_retry) = onset.retry_step(sys, &step, &ev_old, &ev_new, self.min_step, &mut stats) {
+                    h = h_retry;
+                    continue;
+                }
+                if ev_old.iter().zip(&ev_new).any(|(a, b)| (*a > 0.0) != (*b > 0.0)) {
+                    jacobian_fresh = false;
+                }
+                std::mem::swap(&mut ev_old, &mut ev_new);
+            }
+
+            let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &f[0], f1: &f_new };
+            let verdict = observer.observe(&step);
+            t += h_try;
+            std::mem::swap(&mut y, &mut y_new);
+            std::mem::swap(&mut f[0], &mut f_new);
+            stats.steps += 1;
+            stats.t_end = t;
+            if verdict == Control::Stop {
+                break;
+            }
+            h = control.accepted(h_try, err);
+            jacobian_age += 1;
+            if jacobian_age >= self.jacobian_reuse_steps.max(1) {
+                jacobian_fresh = false;
+            }
+        }
+        Ok(stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::test_systems::{Last, StiffDamper, exact, stiff_damper_at_large_steps};
+
+    /// Error at `t_end` with fixed steps h (a tolerance no step can miss).
+    fn fixed_step_error(sys: &StiffDamper, h: f64, t_end: f64) -> f64 {
+        let method = ImexArk { tolerance: 1e12, max_step: h, initial_step: h, ..ImexArk::default() };
+        let mut last = Last(vec![]);
+        let stats = method.integrate(sys, 0.0, &[1.0, 0.0], t_end, &mut last).unwrap();
+        assert_eq!(stats.rejected_steps, 0);
+        (last.0[0] - exact(sys, t_end)).abs()
+    }
+
+    #[test]
+    fn fourth_order_for_any_frozen_linear_split() {
+        // The additive method's coupling conditions hold for any split, so the
+        // exact damper, half of it and none at all in T all give order 4.
+        for t_factor in [1.0, 0.5, 0.0] {
+            let sys = StiffDamper { c: 3.0, omega: 1.0, t_factor };
+            let (e1, e2) = (fixed_step_error(&sys, 0.1, 2.0), fixed_step_error(&sys, 0.05, 2.0));
+            let p = (e1 / e2).log2();
+            assert!((p - 4.0).abs() < 0.3, "T factor {t_factor}: order {p}");
+        }
+    }
+
+    #[test]
+    fn a_stiff_damper_in_t_is_stable_far_beyond_the_explicit_limit() {
+        // c·h = 2000: with the damper in T the slow mode is followed; without, the explicit part diverges.
+        let (rel, blew_up) = stiff_damper_at_large_steps(|sys, y0, t_end, h, last| {
+            ImexArk { tolerance: 1e12, max_step: h, initial_step: h, ..ImexArk::default() }.integrate(sys, 0.0, y0, t_end, last)
+        });
+        assert!(rel < 5e-6, "relative error {rel}");
+        assert!(blew_up, "explicit treatment of c h = 2000 must not be stable");
+    }
+
+    #[test]
+    fn adaptive_steps_follow_the_tolerance_not_the_stiffness() {
+        let sys = StiffDamper { c: 1e5, omega: 300.0, t_factor: 1.0 };
+        let run = |sys: &StiffDamper, tol: f64| {
+            let method = ImexArk { tolerance: tol, max_step: 1.0, ..ImexArk::default() };
+            let mut last = Last(vec![]);
+            let stats = method.integrate(sys, 0.0, &[1.0, 0.0], 0.05, &mut last).unwrap();
+            ((last.0[0] - exact(sys, 0.05)).abs(), stats)
+        };
+        let (e1, s1) = run(&sys, 1e-4);
+        let (e2, s2) = run(&sys, 1e-8);
+        // Each error stays within its tolerance (scale 1), and the tighter one costs more steps.
+        assert!(e1 < 1e-4 && e2 < 1e-8 && e2 < e1, "{e1} {e2}");
+        assert!(s2.steps > s1.steps, "{} {}", s1.steps, s2.steps);
+        // Without T the explicit part's stability limit (h ≲ 3/c) sets the step.
+        let (_, explicit) = run(&StiffDamper { t_factor: 0.0, ..sys }, 1e-4);
+        assert!(explicit.steps > 1000 && s1.steps * 4 < explicit.steps, "{} steps with T, {} without", s1.steps, explicit.steps);
+    }
+
+    /// The order conditions the tableaux must meet: row sums equal the
+    /// abscissae in both, and the weights integrate polynomials to degree 3
+    /// (order 4 of each part) and to degree 2 in the embedding; the coupling
+    /// condition Σ b_i c_i a^X_ij c_j = 1/8 for X = E, I (both parts and their
+    /// mixtures at order 3 and 4, Kennedy & Carpenter's Table 1).
+    #[test]
+    fn the_tableaux_meet_their_order_conditions() {
+        for i in 0..STAGES {
+            let (se, si): (f64, f64) = (A_E[i].iter().sum(), A_I[i].iter().sum());
+            assert!((se - C[i]).abs() < 1e-12 && (si - C[i]).abs() < 1e-12, "row {i}: {se} {si} vs {}", C[i]);
+        }
+        for (k, expect) in [(0, 1.0), (1, 0.5), (2, 1.0 / 3.0), (3, 0.25)] {
+            let s: f64 = B.iter().zip(&C).map(|(b, c)| b * c.powi(k)).sum();
+            assert!((s - expect).abs() < 1e-12, "Σ b c^{k} = {s}");
+            if k < 3 {
+                let s: f64 = B_HAT.iter().zip(&C).map(|(b, c)| b * c.powi(k)).sum();
+                assert!((s - expect).abs() < 1e-12, "Σ b̂ c^{k} = {s}");
+            }
+        }
+        for (x, y) in [(&A_E, &A_E), (&A_E, &A_I), (&A_I, &A_E), (&A_I, &A_I)] {
+            // Σ b_i a_ij c_j = 1/6 and Σ b_i a_ij a_jk c_k = 1/24 for every mixture.
+            let ac: Vec<f64> = (0..STAGES).map(|i| (0..STAGES).map(|j| x[i][j] * C[j]).sum()).collect();
+            let s: f64 = (0..STAGES).map(|i| B[i] * ac[i]).sum();
+            assert!((s - 1.0 / 6.0).abs() < 1e-12, "Σ b a c = {s}");
+            let s: f64 = (0..STAGES).map(|i| B[i] * (0..STAGES).map(|j| y[i][j] * ac[j]).sum::<f64>()).sum();
+            assert!((s - 1.0 / 24.0).abs() < 1e-12, "Σ b a a c = {s}");
+            let s: f64 = (0..STAGES).map(|i| B[i] * C[i] * ac[i]).sum();
+            assert!((s - 1.0 / 8.0).abs() < 1e-12, "Σ b c a c = {s}");
+        }
+        assert!(A_I.iter().enumerate().skip(1).all(|(i, row)| row[i] == GAMMA));
+        assert_eq!(A_I[STAGES - 1], B, "the implicit part is stiffly accurate");
+    }
+}
