@@ -5,14 +5,13 @@ use std::path::Path;
 
 use catcher::case::{Override, load};
 use catcher::model::bearing::AuxBearing;
-use catcher::sim::{DropStatus, DropSystem, Integrator};
+use catcher::sim::{DropStatus, DropSystem};
 
 #[test]
 fn at_rest_the_balls_carry_the_bearing_load_and_the_bottom_ball_carries_most() {
     let o: Vec<Override> = ["drop.speed_rpm=0", "amb.0.c_ns_per_m=2e4", "amb.1.c_ns_per_m=2e4"].iter().map(|s| s.parse().unwrap()).collect();
     let c = load(Path::new("studies/cases/ball-fixed-mu035.toml"), &o).unwrap();
     let sys = DropSystem::new(c.model.clone(), c.settings.modal_cutoff_hz);
-    let Integrator::Dopri5(d) = c.settings.integrator else { panic!() };
     struct Last(Vec<f64>);
     impl catcher::sim::StepObserver for Last {
         fn observe(&mut self, s: &catcher::sim::Step) -> catcher::sim::Control {
@@ -22,7 +21,7 @@ fn at_rest_the_balls_carry_the_bearing_load_and_the_bottom_ball_carries_most() {
     }
     let y0 = sys.initial_state();
     let mut last = Last(y0.clone());
-    d.integrate(&sys, 0.0, &y0, 0.4, &mut last).unwrap();
+    c.settings.integrator.integrate(&sys, 0.0, &y0, 0.4, &mut last).unwrap();
     let y = last.0;
     for (i, b) in sys.model.bearings.iter().enumerate() {
         let AuxBearing::Ball(ball) = b else { panic!("ball case") };

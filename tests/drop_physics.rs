@@ -142,9 +142,12 @@ fn rk4_converges_in_its_step_and_agrees_with_dopri5() {
     let h2 = summary(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=2e-6"]].concat()));
     let h1 = summary(&case("ring-fixed-mu035", &[&base[..], &["solver.rk4_step_s=1e-6"]].concat()));
     assert_same_drop("RK4 h = 2 µs vs 1 µs", &h2, &h1, 0.01);
-    let d = summary(&case("ring-fixed-mu035", &[SPAN]));
-    assert_eq!(d.integrator, "dopri5");
+    let d = summary(&case("ring-fixed-mu035", &[SPAN, "solver.method=\"dopri5\""]));
     assert_same_drop("DOPRI5 vs RK4 1 µs", &d, &h1, 0.01);
+    // The default, the IMEX ARK436 at its default tolerance.
+    let ark = summary(&case("ring-fixed-mu035", &[SPAN]));
+    assert_eq!(ark.integrator, "ark436");
+    assert_same_drop("ARK436 vs RK4 1 µs", &ark, &h1, 0.01);
     // The linearly implicit ROS34PW2 at its default tolerance.
     let ros = summary(&case("ring-fixed-mu035", &[SPAN, "solver.method=\"ros34pw2\""]));
     assert_eq!(ros.integrator, "ros34pw2");
@@ -152,8 +155,11 @@ fn rk4_converges_in_its_step_and_agrees_with_dopri5() {
     // Work, counted (not timed): the friction slope no longer holds the step,
     // nor the race ringing on the housing (1e9 N/m, in T since issue #13's
     // second round: 58,766 RHS; 78,939 with the housing explicit).
-    eprintln!("RHS evaluations: ROS34PW2 {}, DOPRI5 {}", ros.rhs_evaluations, d.rhs_evaluations);
+    eprintln!("RHS evaluations: ROS34PW2 {}, ARK436 {}, DOPRI5 {}", ros.rhs_evaluations, ark.rhs_evaluations, d.rhs_evaluations);
     assert!(ros.rhs_evaluations * 4 < d.rhs_evaluations, "ROS34PW2 {} RHS against DOPRI5 {}", ros.rhs_evaluations, d.rhs_evaluations);
+    // ARK436 takes as many RHS per step as DOPRI5; with the friction slope
+    // implicit, half the steps or fewer (without T its explicit part is held as DOPRI5 is).
+    assert!(ark.rhs_evaluations * 2 < d.rhs_evaluations, "ARK436 {} RHS against DOPRI5 {}", ark.rhs_evaluations, d.rhs_evaluations);
 }
 
 #[test]

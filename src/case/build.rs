@@ -15,10 +15,12 @@ use crate::sim::{Dopri5, DropModel, ImexArk, Integrator, ROS2, ROS34PW2, Rk4, Ro
 /// "Integrators"): DOPRI5 at 1e-7 holds peak force, whirl-phase mean force and
 /// minimum whirl frequency within 1 % on every shipped case (at 1e-6 the ball
 /// cases were 5–14 % off); ROS34PW2 at 3e-6 does on the whirl cases, not on the
-/// bouncing ring-fixed-mu010 (peak force +3.8 %, converged at 1e-7).
+/// bouncing ring-fixed-mu010 (peak force +3.8 %, converged at 1e-7); ARK436
+/// at 3e-6 does on every case with a converged answer, the bouncing one
+/// included (−0.15 % peak force), at 1.3–2.3× less wall time than DOPRI5.
 pub const DOPRI5_TOLERANCE: f64 = 1e-7;
 pub const ROS34PW2_TOLERANCE: f64 = 3e-6;
-pub const ARK436_TOLERANCE: f64 = 1e-7;
+pub const ARK436_TOLERANCE: f64 = 3e-6;
 pub const ROS2_TOLERANCE: f64 = 1e-4;
 
 use super::bearing_catalogue::{self, BallGeometry};

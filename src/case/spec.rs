@@ -903,9 +903,9 @@ pub struct DropSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
-    /// Explicit Dormand–Prince 5(4): the default, accurate to 1 % at its default
-    /// tolerance on every shipped case (README, "Measured performance").
-    #[default]
+    /// Explicit Dormand–Prince 5(4), accurate to 1 % at its default tolerance
+    /// on every shipped case; held by the friction slope's stability limit
+    /// while a shaft rolls on its race (README, "Measured performance").
     Dopri5,
     /// Fixed-step classical RK4 (reference runs).
     Rk4,
@@ -915,8 +915,10 @@ pub enum Method {
     Ros34pw2,
     /// Linearly implicit Rosenbrock-W 2(1), the same stiff terms implicit.
     Ros2,
-    /// Additive Runge–Kutta 4(3) (IMEX): the rotor–bearing contacts' normal
-    /// force and friction slope implicit, everything else explicit.
+    /// Additive Runge–Kutta 4(3) (IMEX), the default: the rotor–bearing
+    /// contacts' normal force and friction slope implicit, everything else
+    /// explicit; 1.3–2.3× faster than dopri5 at equal accuracy on the shipped cases.
+    #[default]
     Ark436,
 }
 
@@ -927,7 +929,7 @@ pub struct SolverSpec {
     #[serde(default)]
     pub method: Method,
     /// Relative error tolerance of the adaptive methods (absolute: tolerance ×
-    /// state scale). Default per method: dopri5 1e-7, ros34pw2 3e-6, ros2 1e-4
+    /// state scale). Default per method: ark436 3e-6, dopri5 1e-7, ros34pw2 3e-6, ros2 1e-4
     /// (their accuracy: `case::build::DOPRI5_TOLERANCE` and docs/validation.md).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
@@ -952,7 +954,7 @@ pub struct SolverSpec {
 impl Default for SolverSpec {
     fn default() -> Self {
         Self {
-            method: Method::Dopri5,
+            method: Method::Ark436,
             tolerance: None,
             max_step_s: default_max_step(),
             rk4_step_s: default_rk4_step(),

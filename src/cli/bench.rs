@@ -26,9 +26,9 @@ pub struct Args {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// Time the explicit (dopri5) and the linearly implicit (ros34pw2) integrator
-    /// on the same case, each at its default tolerance, and print both, their
-    /// ratio and how far the drop metrics differ.
+    /// Time the explicit (dopri5), the linearly implicit (ros34pw2) and the IMEX (ark436) integrator
+    /// on the same case, each at its default tolerance, and print all three,
+    /// the ratios and how far the drop metrics differ from the explicit run.
     #[arg(long)]
     pub compare: bool,
 }
@@ -189,7 +189,8 @@ fn film_cost(d: &catcher::model::support::SqueezeFilmDamper) -> (f64, f64) {
     (time(100_000, &|| table.force(std::hint::black_box(e), v)), time(200, &|| reference.force(std::hint::black_box(e), v)))
 }
 
-/// `catcher bench --compare`: both integrators on one case in one process.
+/// `catcher bench --compare`: the explicit integrator against each
+/// stiff-aware one on one case in one process.
 fn compare(path: &std::path::Path, overrides: &[Override], json: bool) -> anyhow::Result<()> {
     let run = |method: &str| -> anyhow::Result<catcher::sim::DropSummary> {
         let mut o = overrides.to_vec();
@@ -198,7 +199,8 @@ fn compare(path: &std::path::Path, overrides: &[Override], json: bool) -> anyhow
         Ok(simulate_drop(&case.name, case.model.clone(), &case.settings, &mut |_| {}).summary)
     };
     let explicit = run("dopri5")?;
-    let implicit = run("ros34pw2")?;
+    // The linearly implicit W-method (every stiff term implicit) and the IMEX method (only the contacts' coupling terms).
+    let others = [run("ros34pw2")?, run("ark436")?];
     let per_s = |s: &catcher::sim::DropSummary| s.wall_time_s / s.simulated_time_s;
     let rel = |a: f64, b: f64| if a == 0.0 && b == 0.0 { 0.0 } else { (b - a) / a.abs().max(f64::MIN_POSITIVE) };
     let metrics = |s: &catcher::sim::DropSummary| {
@@ -216,55 +218,66 @@ fn compare(path: &std::path::Path, overrides: &[Override], json: bool) -> anyhow
             "backward_whirl_duration_s": s.backward_whirl_duration_s,
         })
     };
-    let differences = serde_json::json!({
-        "peak_contact_force": rel(explicit.peak_contact_force_n, implicit.peak_contact_force_n),
-        "whirl_mean_contact_force": rel(explicit.whirl_mean_contact_force_n, implicit.whirl_mean_contact_force_n),
-        "min_whirl_frequency": rel(explicit.min_whirl_frequency_hz, implicit.min_whirl_frequency_hz),
-        "backward_whirl_duration": rel(explicit.backward_whirl_duration_s, implicit.backward_whirl_duration_s),
-        "backward_whirl_same": explicit.backward_whirl == implicit.backward_whirl,
-    });
-    let ratio = per_s(&explicit) / per_s(&implicit);
+    let differences = |other: &catcher::sim::DropSummary| {
+        serde_json::json!({
+            "peak_contact_force": rel(explicit.peak_contact_force_n, other.peak_contact_force_n),
+            "whirl_mean_contact_force": rel(explicit.whirl_mean_contact_force_n, other.whirl_mean_contact_force_n),
+            "min_whirl_frequency": rel(explicit.min_whirl_frequency_hz, other.min_whirl_frequency_hz),
+            "backward_whirl_duration": rel(explicit.backward_whirl_duration_s, other.backward_whirl_duration_s),
+            "backward_whirl_same": explicit.backward_whirl == other.backward_whirl,
+        })
+    };
+    let ratio = |other: &catcher::sim::DropSummary| per_s(&explicit) / per_s(other);
     if json {
+        let against: Vec<serde_json::Value> = others
+            .iter()
+            .map(|o| {
+                serde_json::json!({
+                    "integrator": metrics(o),
+                    "ratio_explicit_over_it": ratio(o),
+                    "relative_differences": differences(o),
+                })
+            })
+            .collect();
         let out = serde_json::json!({
             "case": explicit.case,
             "simulated_time_s": explicit.simulated_time_s,
             "explicit": metrics(&explicit),
-            "implicit": metrics(&implicit),
-            "ratio_explicit_over_implicit": ratio,
-            "relative_differences": differences,
+            "implicit": metrics(&others[0]),
+            "ratio_explicit_over_implicit": ratio(&others[0]),
+            "relative_differences": differences(&others[0]),
+            "against": against,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
     println!("case {} over {:.3} s simulated", explicit.case, explicit.simulated_time_s);
-    println!("{:<34}{:>14}{:>14}", "", explicit.integrator, implicit.integrator);
-    let row = |label: &str, a: String, b: String| println!("{label:<34}{a:>14}{b:>14}");
-    row("wall s per simulated s", format!("{:.3}", per_s(&explicit)), format!("{:.3}", per_s(&implicit)));
-    let per = |v: u64, s: &catcher::sim::DropSummary| format!("{:.0}", v as f64 / s.simulated_time_s);
-    row("steps per simulated s", per(explicit.steps, &explicit), per(implicit.steps, &implicit));
-    row("RHS per simulated s", per(explicit.rhs_evaluations, &explicit), per(implicit.rhs_evaluations, &implicit));
-    row("rejected steps", explicit.rejected_steps.to_string(), implicit.rejected_steps.to_string());
-    row("onset retries", explicit.onset_retries.to_string(), implicit.onset_retries.to_string());
-    row("peak contact force N", format!("{:.1}", explicit.peak_contact_force_n), format!("{:.1}", implicit.peak_contact_force_n));
-    row(
-        "whirl-phase mean force N",
-        format!("{:.1}", explicit.whirl_mean_contact_force_n),
-        format!("{:.1}", implicit.whirl_mean_contact_force_n),
-    );
-    row("min whirl frequency Hz", format!("{:.2}", explicit.min_whirl_frequency_hz), format!("{:.2}", implicit.min_whirl_frequency_hz));
-    row(
-        "backward whirl, duration s",
-        format!("{} {:.4}", explicit.backward_whirl, explicit.backward_whirl_duration_s),
-        format!("{} {:.4}", implicit.backward_whirl, implicit.backward_whirl_duration_s),
-    );
-    println!("ratio explicit / implicit        {ratio:.2}");
-    let pct = |k: &str| 100.0 * differences[k].as_f64().unwrap_or(f64::NAN);
-    println!(
-        "differences                      peak {:+.2} %, whirl force {:+.2} %, min whirl {:+.2} %, whirl duration {:+.2} %",
-        pct("peak_contact_force"),
-        pct("whirl_mean_contact_force"),
-        pct("min_whirl_frequency"),
-        pct("backward_whirl_duration")
-    );
+    let all = [&explicit, &others[0], &others[1]];
+    let row = |label: &str, cell: &dyn Fn(&catcher::sim::DropSummary) -> String| {
+        println!("{label:<34}{}", all.iter().map(|s| format!("{:>14}", cell(s))).collect::<String>());
+    };
+    row("", &|s| s.integrator.to_string());
+    row("wall s per simulated s", &|s| format!("{:.3}", per_s(s)));
+    row("steps per simulated s", &|s| format!("{:.0}", s.steps as f64 / s.simulated_time_s));
+    row("RHS per simulated s", &|s| format!("{:.0}", s.rhs_evaluations as f64 / s.simulated_time_s));
+    row("rejected steps", &|s| s.rejected_steps.to_string());
+    row("onset retries", &|s| s.onset_retries.to_string());
+    row("peak contact force N", &|s| format!("{:.1}", s.peak_contact_force_n));
+    row("whirl-phase mean force N", &|s| format!("{:.1}", s.whirl_mean_contact_force_n));
+    row("min whirl frequency Hz", &|s| format!("{:.2}", s.min_whirl_frequency_hz));
+    row("backward whirl, duration s", &|s| format!("{} {:.4}", s.backward_whirl, s.backward_whirl_duration_s));
+    for other in &others {
+        let d = differences(other);
+        let pct = |k: &str| 100.0 * d[k].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "{:<9} ratio explicit / it {:>6.2}, differences: peak {:+.2} %, whirl force {:+.2} %, min whirl {:+.2} %, whirl duration {:+.2} %",
+            other.integrator,
+            ratio(other),
+            pct("peak_contact_force"),
+            pct("whirl_mean_contact_force"),
+            pct("min_whirl_frequency"),
+            pct("backward_whirl_duration")
+        );
+    }
     Ok(())
 }
