@@ -4,7 +4,7 @@
 //! impacts are resolved from their first instant rather than stepped over.
 
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
-use super::onset::OnsetLocator;
+use super::onset::{Landing, OnsetLocator};
 use super::stage_sum::combine;
 use super::step_control::{PiController, retry_after_failure};
 
@@ -69,16 +69,13 @@ impl Dopri5 {
         let mut y_new = vec![0.0; n];
         let mut err_vec = vec![0.0; n];
         let zero = vec![0.0; n];
-        let n_ev = sys.n_events();
-        let (mut ev_old, mut ev_new) = (vec![0.0; n_ev], vec![0.0; n_ev]);
-        sys.events(&y, &mut ev_old);
 
         let mut t = t0;
         sys.rhs(t, &y, &mut k[0]);
         stats.rhs_evaluations += 1;
         let mut h = self.initial_step.min(self.max_step);
         let mut control = PiController::new(5.0);
-        let mut onset = OnsetLocator::new(n, n_ev, self.onset_tolerance);
+        let mut onset = OnsetLocator::new(sys, y0, self.onset_tolerance);
 
         while t < t_end {
             let h_try = h.min(self.max_step).min(t_end - t);
@@ -117,17 +114,11 @@ impl Dopri5 {
             }
 
             // Contact onset: land on it instead of stepping through.
-            if n_ev > 0 {
-                sys.events(&y_new, &mut ev_new);
-                let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &k[0], f1: &k[6] };
-                if let Some(h_retry) = onset.retry_step(sys, &step, &ev_old, &ev_new, self.min_step, &mut stats) {
-                    h = h_retry;
-                    continue;
-                }
-                std::mem::swap(&mut ev_old, &mut ev_new);
-            }
-
             let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &k[0], f1: &k[6] };
+            if let Landing::Retry(h_retry) = onset.land(sys, &step, self.min_step, &mut stats) {
+                h = h_retry;
+                continue;
+            }
             let verdict = observer.observe(&step);
             t += h_try;
             std::mem::swap(&mut y, &mut y_new);

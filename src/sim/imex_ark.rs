@@ -23,7 +23,7 @@
 
 use super::low_rank::{LowRankJacobian, SmallShift};
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
-use super::onset::OnsetLocator;
+use super::onset::{Landing, OnsetLocator};
 use super::stage_sum::combine;
 use super::step_control::{PiController, retry_after_failure};
 
@@ -126,10 +126,7 @@ impl ImexArk {
         let (mut y_stage, mut y_new, mut err_vec) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let zero = vec![0.0; n];
         let mut jac = LowRankJacobian::new(n);
-        let n_ev = sys.n_events();
-        let (mut ev_old, mut ev_new) = (vec![0.0; n_ev], vec![0.0; n_ev]);
-        let mut onset = OnsetLocator::new(n, n_ev, self.onset_tolerance);
-        sys.events(&y, &mut ev_old);
+        let mut onset = OnsetLocator::new(sys, y0, self.onset_tolerance);
         let mut control = PiController::new(4.0);
 
         let mut t = t0;
@@ -208,7 +205,8 @@ impl ImexArk {
                 }
                 sys.rhs(t + C[i] * h_try, &y_stage, &mut rest[0]);
                 stats.rhs_evaluations += 1;
-                if r > 0 {
+                // q_i = V f_i feeds the later stages' right-hand sides; the last stage has none after it.
+                if r > 0 && i + 1 < STAGES {
                     jac.project(&rest[0], &mut q[i]);
                 }
             }
@@ -236,20 +234,14 @@ impl ImexArk {
             sys.rhs(t + h_try, &y_new, &mut f_new);
             stats.rhs_evaluations += 1;
 
-            if n_ev > 0 {
-                sys.events(&y_new, &mut ev_new);
-                let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &f[0], f1: &f_new };
-                if let Some(h_retry) = onset.retry_step(sys, &step, &ev_old, &ev_new, self.min_step, &mut stats) {
+            let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &f[0], f1: &f_new };
+            match onset.land(sys, &step, self.min_step, &mut stats) {
+                Landing::Retry(h_retry) => {
                     h = h_retry;
                     continue;
                 }
-                if ev_old.iter().zip(&ev_new).any(|(a, b)| (*a > 0.0) != (*b > 0.0)) {
-                    jacobian_fresh = false;
-                }
-                std::mem::swap(&mut ev_old, &mut ev_new);
+                Landing::Accept { contact_changed } => jacobian_fresh &= !contact_changed,
             }
-
-            let step = Step { t0: t, t1: t + h_try, y0: &y, y1: &y_new, f0: &f[0], f1: &f_new };
             let verdict = observer.observe(&step);
             t += h_try;
             std::mem::swap(&mut y, &mut y_new);

@@ -12,6 +12,8 @@
 
 use nalgebra::DMatrix;
 
+use crate::model::dense_rows::dot4;
+
 /// Rank-one terms `u_k v_kᵀ`. Each column is a sparse part (state index,
 /// value) plus a combination of *shared* dense columns: a ball contact touches
 /// six states; a shaft contact reaches the rotor's modal coordinates only
@@ -174,7 +176,7 @@ impl LowRankJacobian {
     pub fn project(&mut self, x: &[f64], out: &mut [f64]) {
         let mut dots = std::mem::take(&mut self.shared_dots);
         for (d, (start, s)) in dots.iter_mut().zip(&self.shared) {
-            *d = s.iter().zip(&x[*start..]).map(|(a, b)| a * b).sum();
+            *d = dot4(s, &x[*start..*start + s.len()]);
         }
         for (k, o) in out.iter_mut().enumerate().take(self.rank()) {
             *o = self.v_col(k).iter().map(|&(i, v)| v * x[i]).sum::<f64>()
