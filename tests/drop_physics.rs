@@ -77,9 +77,11 @@ fn without_friction_or_damping_a_drop_conserves_energy() {
     let spin = sys.energy(&y0); // rotor at rest laterally, centred: only spin energy
     // Scale: the energy released by falling through the clearance, m g c.
     let scale = sys.model.rotor.total_mass() * sys.model.gravity * sys.model.bearings[0].clearance();
-    // Both adaptive integrators, the linearly implicit one at its own tolerance.
+    // The default (ARK436) at the case's 1e-8, DOPRI5 at 1e-8, ROS34PW2 at 1e-7.
+    assert_eq!(c.settings.integrator.name(), "ark436");
+    let dopri5 = catcher::sim::Integrator::Dopri5(catcher::sim::Dopri5 { tolerance: 1e-8, ..Default::default() });
     let ros = catcher::sim::Integrator::RosenbrockW(catcher::sim::RosenbrockW { tolerance: 1e-7, ..Default::default() });
-    for integrator in [c.settings.integrator, ros] {
+    for integrator in [c.settings.integrator, dopri5, ros] {
         let mut log = EnergyLog { sys: &sys, spin, max_drift: 0.0 };
         let stats = integrator.integrate(&sys, 0.0, &y0, 0.05, &mut log).unwrap();
         assert!(stats.steps > 100);

@@ -17,7 +17,7 @@ use catcher::model::contact::{LineContact, ShaftRaceContact, StribeckFriction};
 use catcher::model::material::Material;
 use catcher::model::rotor::{Disk, Dof, RayleighDamping, Rotor, TimoshenkoElement, dof_index};
 use catcher::model::support::{LinearMount, Support};
-use catcher::sim::{Dopri5, DropModel, DropSystem, Integrator, RosenbrockW, SolverSettings, run_drop};
+use catcher::sim::{Dopri5, DropModel, DropSystem, ImexArk, Integrator, RosenbrockW, SolverSettings, run_drop};
 
 const MASS: f64 = 10.0;
 const K_EACH: f64 = 5e5;
@@ -117,10 +117,11 @@ fn rolling_backward_whirl_settles_at_minus_spin_times_r_over_c() {
     y[..m].copy_from_slice(eta.as_slice());
     y[m..2 * m].copy_from_slice(eta_dot.as_slice());
 
-    // The explicit integrator, and the linearly implicit one with ε_f = 1e3 s/m in T.
+    // The explicit integrator, the linearly implicit one and the IMEX one (the default), with ε_f = 1e3 s/m in T.
     let explicit = Integrator::Dopri5(Dopri5 { tolerance: 1e-7, max_step: 2e-5, ..Dopri5::default() });
     let implicit = Integrator::RosenbrockW(RosenbrockW { tolerance: 3e-6, max_step: 2e-5, ..RosenbrockW::default() });
-    for integrator in [explicit, implicit] {
+    let imex = Integrator::ImexArk(ImexArk { tolerance: 3e-6, max_step: 2e-5, ..ImexArk::default() });
+    for integrator in [explicit, implicit, imex] {
         eprintln!("{}:", integrator.name());
         check_whirl(&system, &y, integrator, spin, expected, expected_force);
     }
