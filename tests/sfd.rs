@@ -239,18 +239,3 @@ fn the_optimiser_finds_the_grids_best_damper_with_a_third_of_the_drops() {
     assert!((o[1].log10() - g[1].log10()).abs() <= 8f64.log10() / 3.0 + 1e-9, "optimiser {o:?} vs grid {g:?}");
     assert!(o_life >= 0.95 * g_life, "optimiser {o_life} vs grid {g_life}");
 }
-
-/// Without fluid inertia the film's damping (∝ 1/c³) on the bare race is the
-/// stiffest part of the drop, and the default IMEX integrator treats it
-/// implicitly with the supports' other terms: at 0.127 mm it takes a fraction
-/// of DOPRI5's work (counted, not timed) for the same first impact.
-#[test]
-fn a_stiff_film_does_not_hold_the_default_integrators_step() {
-    let sets = ["drop.duration_s=0.01", "bearing.support.fluid_inertia=false", "bearing.support.film_clearance_mm=0.127"];
-    let imex = summary("ring-sfd-mu035", &sets);
-    let explicit = summary("ring-sfd-mu035", &[&sets[..], &["solver.method=\"dopri5\""]].concat());
-    assert_eq!(imex.integrator, "ark436");
-    eprintln!("RHS: ARK436 {}, DOPRI5 {}; peak {:.1} / {:.1} N", imex.rhs_evaluations, explicit.rhs_evaluations, imex.peak_contact_force_n, explicit.peak_contact_force_n);
-    assert!(imex.rhs_evaluations * 4 < explicit.rhs_evaluations, "ARK436 {} RHS against DOPRI5 {}", imex.rhs_evaluations, explicit.rhs_evaluations);
-    assert!((imex.peak_contact_force_n / explicit.peak_contact_force_n - 1.0).abs() < 0.01);
-}

@@ -199,7 +199,7 @@ fn compare(path: &std::path::Path, overrides: &[Override], json: bool) -> anyhow
         Ok(simulate_drop(&case.name, case.model.clone(), &case.settings, &mut |_| {}).summary)
     };
     let explicit = run("dopri5")?;
-    // The linearly implicit W-method (every stiff term implicit) and the IMEX method (the contacts' and supports' terms, not the balls').
+    // The linearly implicit W-method (every stiff term implicit) and the IMEX method (only the contacts' coupling terms).
     let others = [run("ros34pw2")?, run("ark436")?];
     let per_s = |s: &catcher::sim::DropSummary| s.wall_time_s / s.simulated_time_s;
     let rel = |a: f64, b: f64| if a == 0.0 && b == 0.0 { 0.0 } else { (b - a) / a.abs().max(f64::MIN_POSITIVE) };

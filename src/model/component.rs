@@ -97,10 +97,14 @@ pub struct StiffTerm {
     pub spin_torque: f64,
     /// Rates of the component's own states per newton of F: (state index, value).
     pub rates: [(usize, f64); STIFF_TERM_ENTRIES],
-    /// A rolling element's contact (a ball between its races): one of many
-    /// terms of a light body's radial ringing, which an explicit method
-    /// resolves at the step its accuracy needs anyway.
-    pub rolling_element: bool,
+}
+
+impl StiffTerm {
+    /// Whether the force acts on the rotor or depends on its motion (a shaft
+    /// contact), as against one among the component's own states.
+    pub fn reaches_rotor(&self) -> bool {
+        self.port_force != [0.0; 2] || self.spin_torque != 0.0 || self.d_position != [0.0; 2] || self.d_velocity != [0.0; 2] || self.d_spin != 0.0
+    }
 }
 
 /// The component contract.

@@ -302,9 +302,10 @@ impl OdeSystem for DropSystem {
         self.stiff_terms_into(y, jac, false);
     }
 
-    /// The shaft contacts' normal force and friction slope and the supports'
-    /// stiffness and damping; the balls' contacts stay explicit.
-    fn core_stiff_jacobian(&self, _t: f64, y: &[f64], jac: &mut LowRankJacobian) {
+    /// Only the terms that reach the rotor (the shaft contacts' normal force
+    /// and friction slope); a bearing's internal stiffness (ball contacts,
+    /// housing) stays explicit.
+    fn coupling_stiff_jacobian(&self, _t: f64, y: &[f64], jac: &mut LowRankJacobian) {
         self.stiff_terms_into(y, jac, true);
     }
 
@@ -316,9 +317,9 @@ impl OdeSystem for DropSystem {
 }
 
 impl DropSystem {
-    /// The bearings' stiff terms as rank-one terms of T; `core_only` leaves
-    /// out the rolling elements' contacts.
-    fn stiff_terms_into(&self, y: &[f64], jac: &mut LowRankJacobian, core_only: bool) {
+    /// The bearings' stiff terms as rank-one terms of T; `coupling_only`
+    /// keeps those that act on or depend on the rotor.
+    fn stiff_terms_into(&self, y: &[f64], jac: &mut LowRankJacobian, coupling_only: bool) {
         let m = self.n_modes;
         // Shared columns, four per bearing: the node's rows of Φ placed on η
         // (position gradients) and on η̇ (velocity gradients, and modal forces).
@@ -337,7 +338,7 @@ impl DropSystem {
             b.stiff_terms(&self.bearing_port(y, i), self.bearing_states(y, i), &mut terms);
             let o = self.bearing_offsets[i];
             let (pos_y, pos_z, vel_y, vel_z) = (4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3);
-            for term in terms.iter().filter(|t| !core_only || !t.rolling_element) {
+            for term in terms.iter().filter(|t| !coupling_only || t.reaches_rotor()) {
                 jac.add_u_shared(vel_y, term.port_force[0]);
                 jac.add_u_shared(vel_z, term.port_force[1]);
                 jac.add_u(2 * m, term.spin_torque / self.polar_inertia);

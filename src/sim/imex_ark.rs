@@ -4,10 +4,9 @@
 //! low-rank part, fourth order with a third-order embedded estimate.
 //!
 //! The split is linear and frozen over a step: with the stiff Jacobian
-//! `T = Σ u_k v_kᵀ` of the system's *core* terms
-//! ([`OdeSystem::core_stiff_jacobian`]: the shaft contacts' normal force and
-//! friction slope, eq. 25, and the supports' stiffness and damping; not the
-//! balls' contacts),
+//! `T = Σ u_k v_kᵀ` of the system's *coupling* terms
+//! ([`OdeSystem::coupling_stiff_jacobian`]: the rotor–bearing contacts' normal
+//! force and friction slope, eq. 25),
 //!
 //!   f(y) = [f(y) − T (y − y_n)] + T (y − y_n),
 //!
@@ -18,10 +17,9 @@
 //!
 //! Where ROS34PW2 (a third-order W-method, every stiff term implicit) has to
 //! resolve the balls' radial ringing with its own third-order accuracy, this
-//! method leaves the balls, the rotor modes and the dampers' own dynamics to a
-//! fourth-order explicit scheme, as DOPRI5 does. It removes the friction
-//! slope's stability limit, which holds DOPRI5's step in the whirl phase, and
-//! a stiff support's (a squeeze film without fluid inertia on the bare race).
+//! method leaves everything but the coupling terms to a fourth-order explicit
+//! scheme, as DOPRI5 does, and only removes the friction slope's stability
+//! limit that holds DOPRI5's step in the whirl phase.
 
 use super::low_rank::{LowRankJacobian, SmallShift};
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
@@ -150,7 +148,7 @@ impl ImexArk {
             let h_try = h.min(self.max_step).min(t_end - t);
             if !jacobian_fresh {
                 jac.clear();
-                sys.core_stiff_jacobian(t, &y, &mut jac);
+                sys.coupling_stiff_jacobian(t, &y, &mut jac);
                 jacobian_fresh = true;
                 jacobian_age = 0;
                 coupling = jac.coupling();

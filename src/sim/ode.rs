@@ -26,12 +26,11 @@ pub trait OdeSystem {
     /// by the caller) as rank-one terms. Linearly implicit integrators treat it
     /// implicitly; explicit ones never ask. Default: nothing is stiff.
     fn stiff_jacobian(&self, _t: f64, _y: &[f64], _jac: &mut LowRankJacobian) {}
-    /// The core of [`OdeSystem::stiff_jacobian`] for integrators that treat
-    /// only a few terms implicitly and leave the rest to an explicit method:
-    /// without the many terms of light oscillators that an explicit method
-    /// resolves at the step its accuracy needs anyway (a bearing's balls,
-    /// whose count would make the low-rank solve dear). Default: all terms.
-    fn core_stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut LowRankJacobian) {
+    /// The part of [`OdeSystem::stiff_jacobian`] that couples the system's
+    /// parts (in a drop: the rotor with a bearing, through their contact), for
+    /// integrators that treat only those terms implicitly and leave the
+    /// parts' own stiffness to an explicit method. Default: all terms.
+    fn coupling_stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut LowRankJacobian) {
         self.stiff_jacobian(t, y, jac);
     }
 }

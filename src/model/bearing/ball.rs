@@ -365,7 +365,6 @@ impl Component for BallBearing {
                         (rd, -c),
                     ],
                     rates: [(2, -e[0] / m_i), (3, -e[1] / m_i), (rd, 1.0 / m_b), (0, 0.0), (0, 0.0), (0, 0.0)],
-                    rolling_element: true,
                     ..StiffTerm::default()
                 });
             }
@@ -381,7 +380,6 @@ impl Component for BallBearing {
                         (9, -c * e[1]),
                     ],
                     rates: [(rd, -1.0 / m_b), (8, e[0] / m_o), (9, e[1] / m_o), (0, 0.0), (0, 0.0), (0, 0.0)],
-                    rolling_element: true,
                     ..StiffTerm::default()
                 });
             }
