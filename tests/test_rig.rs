@@ -55,11 +55,14 @@ fn hill_finds_the_rigs_whirls_at_its_natural_frequency() {
 }
 
 /// Without --natural-frequency-hz, hill measures it as the text did, from a
-/// 0 rpm drop: the same number `catcher spectrum` reads off that drop.
+/// 0 rpm drop of the rig: the same number `catcher spectrum` reads off that
+/// drop. (On the reference rotor's ring ABs the 0 rpm drop is no bounce
+/// measurement: after 0.2 s the rotor still settles into the bottom of the
+/// clearance, and that slow motion dominates the spectrum.)
 #[test]
 fn hill_measures_the_natural_frequency_from_a_0_rpm_drop() {
     let dir = tempfile::tempdir().unwrap();
-    let case = "studies/cases/ring-fixed-mu035.toml";
+    let case = "studies/cases/rig-0rpm.toml";
     let r = json(&["hill", case, "--out", p(&dir.path().join("hill")), "--json"]);
     let fn_hz = r["natural_frequency_hz"].as_f64().unwrap();
     let run = dir.path().join("bounce");
