@@ -5,6 +5,7 @@ use std::path::Path;
 
 use catcher::case::{Override, load};
 use catcher::model::bearing::AuxBearing;
+use catcher::model::component::Component;
 use catcher::sim::{DropStatus, DropSystem};
 
 #[test]
@@ -207,4 +208,32 @@ fn named_bearings_fill_the_geometry_and_fields_of_the_case_override_them() {
     std::fs::write(dir.path().join("c.toml"), text).unwrap();
     let e = load(&dir.path().join("c.toml"), &[]).unwrap_err().to_string();
     assert!(e.contains("bore_mm") && e.contains("missing"), "{e}");
+}
+
+/// The balls' ringing frequency, which sets their velocities' error scale,
+/// is that of a ball on its two Hertz contacts: the small-oscillation
+/// frequency of `m r̈ = −(Q_i(δ + r) + Q_e(δ + r)) + Q_i(δ) + Q_e(δ)` about a
+/// deflection δ, from the contacts' own load law by a central difference.
+#[test]
+fn a_balls_ringing_frequency_is_that_of_its_mass_on_both_hertz_contacts() {
+    for case in ["ball-fixed-mu035", "ball-wfs-mu035", "rig-1000rpm"] {
+        let c = load(Path::new(&format!("studies/cases/{case}.toml")), &[]).unwrap();
+        let Some(AuxBearing::Ball(b)) = c.model.bearings.first() else { panic!("{case} has a ball AB") };
+        for delta in [2e-6, 1e-5] {
+            let h = 1e-3 * delta;
+            let load = |x: f64| b.inner_contact.load(x) + b.outer_contact.load(x);
+            let k = (load(delta + h) - load(delta - h)) / (2.0 * h);
+            let omega = (k / b.ball_mass).sqrt();
+            let got = b.ball_ringing_frequency(delta);
+            assert!((got / omega - 1.0).abs() < 1e-6, "{case} at {delta:e} m: {got} vs {omega} rad/s");
+            // A steel ball of this size rings at tens of kHz.
+            assert!((2e4..1e6).contains(&omega), "{case}: {omega} rad/s");
+            eprintln!("{case} ({} balls of {:.2} mm): {:.0} rad/s at {delta:e} m", b.n_balls, 1e3 * b.ball_diameter, omega);
+        }
+        // The error scales: each ball's (r, ṙ) after the 11 race states are (d, d·ω_b(d)).
+        let mut scale = vec![0.0; b.n_states()];
+        b.state_scales(&mut scale);
+        let d = scale[11];
+        assert!((scale[12] / (d * b.ball_ringing_frequency(d)) - 1.0).abs() < 1e-12, "{case}: {} vs {d}", scale[12]);
+    }
 }

@@ -20,6 +20,9 @@ use crate::model::thermal::BearingThermal;
 use super::drag_torque::DragTorque;
 
 const RACE_STATES: usize = 11;
+/// Error scale of the balls' and the outer race's displacements, m: a few
+/// times the Hertz deflections of a loaded ball.
+const BALL_SCALE: f64 = 1e-5;
 
 /// A ball bearing used as auxiliary bearing.
 #[derive(Debug, Clone)]
@@ -104,6 +107,18 @@ impl BallBearing {
     /// Cage speed for inner-race speed ω_i (outer race fixed, α₀ = 0), rad/s.
     pub fn cage_speed(&self, inner_speed: f64) -> f64 {
         0.5 * inner_speed * (1.0 - self.ball_diameter / self.pitch_diameter)
+    }
+
+    /// Radial ringing frequency of a ball pressed `deflection` (m) into both
+    /// races, rad/s: `√((k_i + k_e)/m_b)` with the Hertz stiffness
+    /// `dQ/dδ = 1.5 K δ^(1/2)` of each contact (eqs. 13–14).
+    ///
+    /// It sets the ball velocities' error scale: for an oscillator ringing at
+    /// ω, an error δ in displacement and one of ω δ in velocity carry the same
+    /// energy, so a velocity scale of d·ω weighs both alike (docs/assumptions.md).
+    pub fn ball_ringing_frequency(&self, deflection: f64) -> f64 {
+        let k = 1.5 * (self.inner_contact.stiffness + self.outer_contact.stiffness) * deflection.sqrt();
+        (k / self.ball_mass).sqrt()
     }
 
     /// Spin inertia of the inner race with the balls and cage it drives, kg·m².
@@ -253,11 +268,11 @@ impl Component for BallBearing {
     }
     fn state_scales(&self, scale: &mut [f64]) {
         let c = self.shaft.clearance;
-        let d = 1e-5;
-        scale[..RACE_STATES].copy_from_slice(&[c, c, c * 1e3, c * 1e3, 1e3, 1e9, d, d, d * 1e3, d * 1e3, 1e9]);
+        scale[..RACE_STATES].copy_from_slice(&[c, c, c * 1e3, c * 1e3, 1e3, 1e9, BALL_SCALE, BALL_SCALE, BALL_SCALE * 1e3, BALL_SCALE * 1e3, 1e9]);
+        let ball_velocity = BALL_SCALE * self.ball_ringing_frequency(BALL_SCALE);
         for j in 0..self.n_balls {
-            scale[RACE_STATES + 2 * j] = d;
-            scale[RACE_STATES + 2 * j + 1] = d * 1e3;
+            scale[RACE_STATES + 2 * j] = BALL_SCALE;
+            scale[RACE_STATES + 2 * j + 1] = ball_velocity;
         }
         let o = self.thermal_offset();
         scale[o..o + self.n_thermal()].fill(1.0);
