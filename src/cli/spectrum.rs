@@ -105,7 +105,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         return Err(UsageError(format!("--segment-s: {} must be > 0", a.segment_s)).into());
     }
     if !(a.from_s.is_finite() && a.from_s >= 0.0) || a.to_s.is_some_and(|t| !(t > a.from_s)) {
-        return Err(UsageError(format!("--from-s {} --to-s {:?}: need 0 ≤ from < to", a.from_s, a.to_s)).into());
+        let to = a.to_s.map_or("the end".to_string(), |t| format!("{t}"));
+        return Err(UsageError(format!("--from-s {} --to-s {to}: need 0 ≤ from-s < to-s", a.from_s)).into());
     }
     let s = read_signals(&a.run_dir, a.bearing.as_deref(), a.node, a.from_s, a.to_s)?;
     let out = a.out.clone().unwrap_or_else(|| a.run_dir.clone());
