@@ -158,6 +158,29 @@ mod tests {
         }
     }
 
+    /// A rig-like signal of three tones (½X at 48 Hz, 1X at 96 Hz and the bounce
+    /// at 56 Hz, all on bins of the 4 s record): each reads its own amplitude,
+    /// and the largest is the dominant one.
+    #[test]
+    fn a_multi_tone_signal_reads_each_tone() {
+        let (dt, n) = (1e-3, 4000);
+        let tones = [(48.0, 1e-4), (96.0, 4e-5), (56.0, 2e-5)];
+        let x: Vec<f64> = (0..n)
+            .map(|i| tones.iter().map(|&(f, a)| a * (2.0 * std::f64::consts::PI * f * i as f64 * dt).sin()).sum::<f64>() - 1e-5)
+            .collect();
+        for window in [Window::Hann, Window::None] {
+            let s = amplitude_spectrum(&x, dt, window);
+            for &(f, a) in &tones {
+                let k = s.frequency_hz.iter().position(|&v| (v - f).abs() < 1e-9).expect("the tone is a bin");
+                assert!((s.amplitude[k] / a - 1.0).abs() < 1e-3, "{window:?} at {f} Hz: {} vs {a}", s.amplitude[k]);
+            }
+            // Within half a bin (0.125 Hz): without a taper the on-bin peak's
+            // neighbours hold only the other tones' leakage, which moves the refinement.
+            let f = s.dominant_frequency(1.0).unwrap();
+            assert!((f - 48.0).abs() < 0.125, "{window:?}: {f}");
+        }
+    }
+
     #[test]
     fn the_full_spectrum_tells_forward_from_backward_whirl() {
         let (dt, n, r) = (1e-4, 4000, 1e-4);
