@@ -133,4 +133,19 @@ pub trait Component {
     /// Appends the stiff parts of the component's Jacobian at this instant
     /// (contacts in load). Default: none, the component is integrated explicitly.
     fn stiff_terms(&self, _port: &RotorPort, _x: &[f64], _out: &mut Vec<StiffTerm>) {}
+    /// Appends only those stiff terms that reach the rotor (the coupling an
+    /// IMEX method treats implicitly), in `stiff_terms`' order. A component
+    /// whose own terms are many may skip building them.
+    fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        let start = out.len();
+        self.stiff_terms(port, x, out);
+        let mut k = start;
+        for i in start..out.len() {
+            if out[i].reaches_rotor() {
+                out.swap(k, i);
+                k += 1;
+            }
+        }
+        out.truncate(k);
+    }
 }

@@ -335,10 +335,14 @@ impl DropSystem {
         let mut terms: Vec<StiffTerm> = Vec::new();
         for (i, b) in self.model.bearings.iter().enumerate() {
             terms.clear();
-            b.stiff_terms(&self.bearing_port(y, i), self.bearing_states(y, i), &mut terms);
+            if coupling_only {
+                b.coupling_stiff_terms(&self.bearing_port(y, i), self.bearing_states(y, i), &mut terms);
+            } else {
+                b.stiff_terms(&self.bearing_port(y, i), self.bearing_states(y, i), &mut terms);
+            }
             let o = self.bearing_offsets[i];
             let (pos_y, pos_z, vel_y, vel_z) = (4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3);
-            for term in terms.iter().filter(|t| !coupling_only || t.reaches_rotor()) {
+            for term in &terms {
                 jac.add_u_shared(vel_y, term.port_force[0]);
                 jac.add_u_shared(vel_z, term.port_force[1]);
                 jac.add_u(2 * m, term.spin_torque / self.polar_inertia);

@@ -359,6 +359,11 @@ impl Component for BallBearing {
     /// Inner contact: `∇Q_i = k(e·∇u + ω_c t·∇u − ∇r) + c(e·∇u̇ − ∇ṙ)`, pushing the
     /// inner race along −e and the ball outwards; outer contact likewise with the
     /// outer race (eqs. 13–17).
+    fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        // Of the terms below only the shaft contact's reach the rotor.
+        self.shaft.stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
+    }
+
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
         let n = self.thermal_offset() + self.n_thermal();

@@ -96,4 +96,7 @@ impl Component for AuxBearing {
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         dispatch!(self, b => b.stiff_terms(port, x, out))
     }
+    fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        dispatch!(self, b => b.coupling_stiff_terms(port, x, out))
+    }
 }
