@@ -19,7 +19,8 @@
 //! resolve the balls' radial ringing with its own third-order accuracy, this
 //! method leaves everything but the coupling terms to a fourth-order explicit
 //! scheme, as DOPRI5 does, and only removes the friction slope's stability
-//! limit that holds DOPRI5's step in the whirl phase.
+//! limit that holds DOPRI5's step in the whirl phase. Its error estimate is
+//! filtered through W⁻¹, as for RADAU5: the embedded ESDIRK is not L-stable.
 
 use super::low_rank::{LowRankJacobian, SmallShift};
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
@@ -217,6 +218,18 @@ impl ImexArk {
             let e = |s: usize| h_try * (B[s] - B_HAT[s]);
             let est: [(f64, &[f64]); 5] = [(e(0), &f[0]), (e(2), &f[2]), (e(3), &f[3]), (e(4), &f[4]), (e(5), &f[5])];
             combine(&zero, &est, &mut err_vec);
+            // The estimate filtered through W⁻¹ (Hairer & Wanner, *Solving ODEs II*,
+            // IV.8): the embedded ESDIRK is not L-stable (R̂(−∞) = −0.15), so along
+            // a stiff term's quasi-steady path its raw estimate follows the slow
+            // drift times h instead of vanishing; W⁻¹ leaves the non-stiff part alone.
+            if r > 0 {
+                jac.project(&err_vec, &mut p);
+                singular |= !small.solve_in_place(&mut p);
+                for a in 0..r {
+                    w[a] = h_try * GAMMA * p[a];
+                }
+                jac.expand_add(&w, &mut err_vec);
+            }
             let mut err2 = 0.0;
             for i in 0..n {
                 let sc = self.tolerance * (scales[i] + y[i].abs().max(y_new[i].abs()));
@@ -314,6 +327,36 @@ mod tests {
         // Without T the explicit part's stability limit (h ≲ 3/c) sets the step.
         let (_, explicit) = run(&StiffDamper { t_factor: 0.0, ..sys }, 1e-4);
         assert!(explicit.steps > 1000 && s1.steps * 4 < explicit.steps, "{} steps with T, {} without", s1.steps, explicit.steps);
+    }
+
+    /// Stability functions of the implicit part at z = −1e8: the method's
+    /// R(z) → 0 (L-stable), the embedding's R̂(z) → −0.15. So on a stiff term the
+    /// raw estimate is 0.15 × the term's distance from its quasi-steady path,
+    /// whatever h: the reason the estimate is filtered through W⁻¹.
+    #[test]
+    fn the_embedding_is_not_l_stable_which_is_why_the_estimate_is_filtered() {
+        let z = -1e8;
+        let mut y = [0.0; STAGES];
+        for i in 0..STAGES {
+            y[i] = (1.0 + z * (0..i).map(|j| A_I[i][j] * y[j]).sum::<f64>()) / (1.0 - z * A_I[i][i]);
+        }
+        let r = 1.0 + z * B.iter().zip(&y).map(|(b, y)| b * y).sum::<f64>();
+        let r_hat = 1.0 + z * B_HAT.iter().zip(&y).map(|(b, y)| b * y).sum::<f64>();
+        assert!(r.abs() < 1e-6 && (r_hat + 0.15).abs() < 1e-3, "R = {r}, R̂ = {r_hat}");
+    }
+
+    /// A stiff damper in T whose slow mode drifts: with the filtered estimate
+    /// the steps follow the slow mode; the raw estimate would hold them at
+    /// h ≲ tol / (0.15 × drift): 141 steps here, 1,061 with the raw estimate (mutation tried).
+    #[test]
+    fn a_stiff_term_on_its_quasi_steady_path_takes_long_steps() {
+        let sys = StiffDamper { c: 1e6, omega: 300.0, t_factor: 1.0 };
+        let method = ImexArk { tolerance: 1e-6, max_step: 1.0, ..ImexArk::default() };
+        let mut last = Last(vec![]);
+        let stats = method.integrate(&sys, 0.0, &[1.0, 0.0], 0.05, &mut last).unwrap();
+        let error = (last.0[0] - exact(&sys, 0.05)).abs();
+        assert!(error < 1e-6, "error {error}");
+        assert!(stats.steps < 400, "{} steps", stats.steps);
     }
 
     /// The order conditions the tableaux must meet: row sums equal the

@@ -361,7 +361,7 @@ impl Component for BallBearing {
     /// outer race (eqs. 13–17).
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         // Of the terms below only the shaft contact's reach the rotor.
-        self.shaft.stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
+        self.shaft.coupling_stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
     }
 
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {

@@ -158,6 +158,30 @@ impl ShaftRaceContact {
         });
     }
 
+    /// The terms an IMEX method treats implicitly: the normal force as in
+    /// [`ShaftRaceContact::stiff_terms`], and the friction force's dependence on
+    /// the slip alone, `N μ'(s) ∇s` (eq. 25's slope, the stiff part), without
+    /// the friction's share `μ ∇N` of the normal force's gradient, which the
+    /// explicit part carries. Any frozen split keeps the IMEX method's order;
+    /// this one lets its filtered error estimate (`sim::imex_ark`) see the slip
+    /// as the one stiff coordinate of the friction term (docs/validation.md).
+    pub fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, out: &mut Vec<StiffTerm>) {
+        let start = out.len();
+        self.stiff_terms(port, x, race_mass, race_inertia, out);
+        if out.len() < start + 2 {
+            return;
+        }
+        let s = self.evaluate(port, &RaceMotion::from_states(x));
+        let t = [-s.normal[1], s.normal[0]];
+        let slope = self.friction.slope(s.slip) * s.normal_force;
+        let (r_r, r_b) = (self.shaft_radius, self.race_radius());
+        let friction = &mut out[start + 1];
+        friction.d_position = [0.0; 2];
+        friction.d_velocity = [slope * t[0], slope * t[1]];
+        friction.d_spin = slope * r_r;
+        friction.d_states = [(2, -slope * t[0]), (3, -slope * t[1]), (4, -slope * r_b), (0, 0.0), (0, 0.0), (0, 0.0)];
+    }
+
     /// Signed gap, m: positive while apart.
     pub fn gap(&self, port: &RotorPort, race_position: [f64; 2]) -> f64 {
         let r = [port.position[0] - race_position[0], port.position[1] - race_position[1]];
