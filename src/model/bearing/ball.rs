@@ -353,17 +353,17 @@ impl Component for BallBearing {
         e
     }
 
+    fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        // Of the terms `stiff_terms` builds only the shaft contact's reach the rotor.
+        self.shaft.coupling_stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
+    }
+
     /// The shaft contact's two terms, and one term per loaded ball contact: the
     /// ball's radial mode between two Hertz contacts (k ∝ Q^(1/3) with a ball of
     /// a few grams) is the stiffest part of the bearing after the friction slope.
     /// Inner contact: `∇Q_i = k(e·∇u + ω_c t·∇u − ∇r) + c(e·∇u̇ − ∇ṙ)`, pushing the
     /// inner race along −e and the ball outwards; outer contact likewise with the
     /// outer race (eqs. 13–17).
-    fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
-        // Of the terms below only the shaft contact's reach the rotor.
-        self.shaft.coupling_stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
-    }
-
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
         let n = self.thermal_offset() + self.n_thermal();

@@ -90,7 +90,7 @@ impl Component for RingBearing {
     }
 
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
-        // Of the terms below only the shaft contact's reach the rotor.
+        // Of the terms `stiff_terms` builds only the shaft contact's reach the rotor.
         self.shaft.coupling_stiff_terms(port, x, self.mass, self.spin_inertia, out);
     }
 

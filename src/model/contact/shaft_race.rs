@@ -119,6 +119,22 @@ impl ShaftRaceContact {
     /// The turning of n with the relative position (terms of order F_N/e) is left
     /// out: a W-method keeps its order with any approximation of the Jacobian.
     pub fn stiff_terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, out: &mut Vec<StiffTerm>) {
+        self.terms(port, x, race_mass, race_inertia, true, out);
+    }
+
+    /// The terms an IMEX method treats implicitly: the normal force as in
+    /// [`ShaftRaceContact::stiff_terms`], and the friction force's dependence on
+    /// the slip alone, `μ'(s) F_N ∇s` (eq. 25's slope, the stiff part), without
+    /// the friction's share `μ ∇F_N` of the normal force's gradient, which the
+    /// explicit part carries. Any frozen split keeps the IMEX method's order;
+    /// this one lets its filtered error estimate (`sim::imex_ark`) see the slip
+    /// as the one stiff coordinate of the friction term (docs/validation.md).
+    pub fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, out: &mut Vec<StiffTerm>) {
+        self.terms(port, x, race_mass, race_inertia, false, out);
+    }
+
+    /// Both terms; the friction term's gradient holds `μ ∇F_N` only with `normal_share`.
+    fn terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, normal_share: bool, out: &mut Vec<StiffTerm>) {
         let race = RaceMotion::from_states(x);
         let s = self.evaluate(port, &race);
         if s.normal_force <= 0.0 {
@@ -138,7 +154,7 @@ impl ShaftRaceContact {
             spin_torque: 0.0,
             rates: [(2, n[0] / race_mass), (3, n[1] / race_mass), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
         });
-        let mu = self.friction.coefficient(s.slip);
+        let mu = if normal_share { self.friction.coefficient(s.slip) } else { 0.0 };
         let slope = self.friction.slope(s.slip) * s.normal_force;
         out.push(StiffTerm {
             d_position: [mu * k_n * n[0], mu * k_n * n[1]],
@@ -156,30 +172,6 @@ impl ShaftRaceContact {
             spin_torque: -r_r,
             rates: [(2, t[0] / race_mass), (3, t[1] / race_mass), (4, r_b / race_inertia), (0, 0.0), (0, 0.0), (0, 0.0)],
         });
-    }
-
-    /// The terms an IMEX method treats implicitly: the normal force as in
-    /// [`ShaftRaceContact::stiff_terms`], and the friction force's dependence on
-    /// the slip alone, `N μ'(s) ∇s` (eq. 25's slope, the stiff part), without
-    /// the friction's share `μ ∇N` of the normal force's gradient, which the
-    /// explicit part carries. Any frozen split keeps the IMEX method's order;
-    /// this one lets its filtered error estimate (`sim::imex_ark`) see the slip
-    /// as the one stiff coordinate of the friction term (docs/validation.md).
-    pub fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, out: &mut Vec<StiffTerm>) {
-        let start = out.len();
-        self.stiff_terms(port, x, race_mass, race_inertia, out);
-        if out.len() < start + 2 {
-            return;
-        }
-        let s = self.evaluate(port, &RaceMotion::from_states(x));
-        let t = [-s.normal[1], s.normal[0]];
-        let slope = self.friction.slope(s.slip) * s.normal_force;
-        let (r_r, r_b) = (self.shaft_radius, self.race_radius());
-        let friction = &mut out[start + 1];
-        friction.d_position = [0.0; 2];
-        friction.d_velocity = [slope * t[0], slope * t[1]];
-        friction.d_spin = slope * r_r;
-        friction.d_states = [(2, -slope * t[0]), (3, -slope * t[1]), (4, -slope * r_b), (0, 0.0), (0, 0.0), (0, 0.0)];
     }
 
     /// Signed gap, m: positive while apart.
