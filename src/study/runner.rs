@@ -13,7 +13,7 @@ use sha2::{Digest, Sha256};
 /// identity, so a store written by a model that computed other numbers for the
 /// same inputs (e.g. before issue #10's corrections) is refused on resume
 /// instead of mixed with new runs. Change it with any change that moves results.
-pub const PHYSICS_REVISION: &str = "2026-12-20b issue-13: ark436 with its error estimate filtered through W⁻¹ and the shaft friction in T by its slip alone; before it, 2026-12-20 issue-13: the balls' velocity error scale d·ω_ball (was d·1e3 s⁻¹); before it, 2026-12-19 issue-13: ark436 (IMEX, friction slope implicit) the default at 3e-6; before it, 2026-12-15 issue-13 round 2: ros34pw2 with the housing in T and T reused 3 steps (dopri5 at 1e-7 with PI control and interpolated onsets; issue-10's Table 1, elastic-only damping, race inertia, ±τ0)";
+pub const PHYSICS_REVISION: &str = "2026-12-20c issue-13: the shaft friction term of T carries the slip's position gradient (t turning with the contact, F_N μ'(s) δ̇/e); before it, 2026-12-20b issue-13: ark436 with its error estimate filtered through W⁻¹ and the shaft friction in T by its slip alone; before it, 2026-12-20 issue-13: the balls' velocity error scale d·ω_ball (was d·1e3 s⁻¹); before it, 2026-12-19 issue-13: ark436 (IMEX, friction slope implicit) the default at 3e-6; before it, 2026-12-15 issue-13 round 2: ros34pw2 with the housing in T and T reused 3 steps (dopri5 at 1e-7 with PI control and interpolated onsets; issue-10's Table 1, elastic-only damping, race inertia, ±τ0)";
 use tokio::sync::mpsc;
 
 use super::error::StudyError;

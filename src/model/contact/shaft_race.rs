@@ -116,8 +116,10 @@ impl ShaftRaceContact {
     ///   the slip `s = t·(v_shaft − v_race) + Ω R_r − ω R_b`, acting on the shaft
     ///   along −t and against its spin, on the race along +t and with its spin.
     ///
-    /// The turning of n with the relative position (terms of order F_N/e) is left
-    /// out: a W-method keeps its order with any approximation of the Jacobian.
+    /// The turning of n with the relative position is left out of the normal
+    /// force's term (order F_N/e: a W-method keeps its order with any
+    /// approximation of the Jacobian) but kept in the friction's, where it is
+    /// the slip's position gradient `−(δ̇/e) t` times the slope and grows with ε_f.
     pub fn stiff_terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, out: &mut Vec<StiffTerm>) {
         self.terms(port, x, race_mass, race_inertia, true, out);
     }
@@ -156,13 +158,19 @@ impl ShaftRaceContact {
         });
         let mu = if normal_share { self.friction.coefficient(s.slip) } else { 0.0 };
         let slope = self.friction.slope(s.slip) * s.normal_force;
+        // The slip's dependence on the relative position: t turns with it, and
+        // ∂(t·Δv)/∂r = −(δ̇/e) t, times F_N μ'(s). Unlike the normal force's
+        // turning (order F_N/e) it grows with ε_f: ~3e9 N/m in whirl at the
+        // text's 1e4, 3e7 at 100 (docs/validation.md, "The friction slope's turning term").
+        let turning = -slope * rate / (s.penetration + self.clearance);
+        let d_position = [mu * k_n * n[0] + turning * t[0], mu * k_n * n[1] + turning * t[1]];
         out.push(StiffTerm {
-            d_position: [mu * k_n * n[0], mu * k_n * n[1]],
+            d_position,
             d_velocity: [mu * c_n * n[0] + slope * t[0], mu * c_n * n[1] + slope * t[1]],
             d_spin: slope * r_r,
             d_states: [
-                (0, -mu * k_n * n[0]),
-                (1, -mu * k_n * n[1]),
+                (0, -d_position[0]),
+                (1, -d_position[1]),
                 (2, -mu * c_n * n[0] - slope * t[0]),
                 (3, -mu * c_n * n[1] - slope * t[1]),
                 (4, -slope * r_b),
@@ -178,5 +186,55 @@ impl ShaftRaceContact {
     pub fn gap(&self, port: &RotorPort, race_position: [f64; 2]) -> f64 {
         let r = [port.position[0] - race_position[0], port.position[1] - race_position[1]];
         self.clearance - (r[0] * r[0] + r[1] * r[1]).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The friction term's position gradient is the slip's, `F_N μ'(s) ∂s/∂r`:
+    /// checked against a central difference of `F_N μ(s(r))` for the shaft and
+    /// the race, in stick at the text's ε_f = 1e4 with the shaft approaching
+    /// the race (δ̇ ≠ 0), where it is a stiffness of order 1e9 N/m. Leaving the
+    /// turning of t out, or its sign or factor wrong, fails the test.
+    #[test]
+    fn the_friction_terms_position_gradient_is_the_slips() {
+        let contact = ShaftRaceContact {
+            clearance: 3e-4,
+            shaft_radius: 0.0397,
+            contact: LineContact { stiffness: 1e10, damping: 0.2 },
+            friction: StribeckFriction { mu_static: 0.45, mu_dynamic: 0.35, epsilon_f: 1e4, delta_f: 1.0 },
+        };
+        let angle = 40f64.to_radians();
+        let (n, t) = ([angle.cos(), angle.sin()], [-angle.sin(), angle.cos()]);
+        let e = contact.clearance + 2e-5;
+        // Backward orbit at 0.3 m/s, approaching at 0.02 m/s; the race spins so that the slip is 1 µm/s.
+        let velocity = [-0.3 * t[0] + 0.02 * n[0], -0.3 * t[1] + 0.02 * n[1]];
+        let spin_speed = 2000.0;
+        let race_spin = (-0.3 + spin_speed * contact.shaft_radius - 1e-6) / contact.race_radius();
+        let port = |dy: f64, dz: f64| RotorPort { position: [e * n[0] + dy, e * n[1] + dz], velocity, spin_speed };
+        let race = [0.0, 0.0, 0.0, 0.0, race_spin];
+        let base = contact.evaluate(&port(0.0, 0.0), &RaceMotion::from_states(&race));
+        assert!((base.slip - 1e-6).abs() < 1e-9, "slip {}", base.slip);
+
+        let mut terms = Vec::new();
+        contact.coupling_stiff_terms(&port(0.0, 0.0), &race, 0.82, 7e-4, &mut terms);
+        let friction = &terms[1];
+        let h = 1e-9;
+        let force = |p: RotorPort, race_position: [f64; 2]| {
+            let r = [race_position[0], race_position[1], 0.0, 0.0, race_spin];
+            base.normal_force * contact.friction.coefficient(contact.evaluate(&p, &RaceMotion::from_states(&r)).slip)
+        };
+        for k in 0..2 {
+            let d = if k == 0 { [h, 0.0] } else { [0.0, h] };
+            let shaft = (force(port(d[0], d[1]), [0.0; 2]) - force(port(-d[0], -d[1]), [0.0; 2])) / (2.0 * h);
+            let race = (force(port(0.0, 0.0), d) - force(port(0.0, 0.0), [-d[0], -d[1]])) / (2.0 * h);
+            assert!(shaft.abs() > 1e8, "a stiffness that matters: {shaft:.3e} N/m");
+            assert!((friction.d_position[k] / shaft - 1.0).abs() < 1e-4, "shaft {k}: {:.6e} vs {shaft:.6e}", friction.d_position[k]);
+            let (index, value) = friction.d_states[k];
+            assert_eq!(index, k);
+            assert!((value / race - 1.0).abs() < 1e-4, "race {k}: {value:.6e} vs {race:.6e}");
+        }
     }
 }
