@@ -243,3 +243,29 @@ fn a_partial_drop_with_the_amb_still_acting_deflects_less() {
     // Static sag on the AMBs alone: m g / (2 k) = 1003 N / 1.43e7 N/m = 70 µm < 300 µm clearance: no contact at all.
     assert!(partial.summary.peak_contact_force_n == 0.0, "{}", partial.summary.peak_contact_force_n);
 }
+
+/// At the text's ε_f = 1e4 (eq. 25, Fig. 8) the arctan's knee is at 1e-4 m/s
+/// and bends within an ARK436 stage. With the friction law solved for at each
+/// stage (Newton on the slips, T fresh every step) the whirling ring drop
+/// takes less than 2.5× the steps of ε_f = 100 and its whirl-phase force
+/// agrees with it within 0.5 % (the regularisation is converged). With the
+/// law's tangent alone it takes 3.8× the steps and fails (mutation tried;
+/// docs/validation.md, "Implicit friction saturation").
+#[test]
+fn the_texts_friction_regularisation_costs_little_more_than_the_shipped_one() {
+    let run = |eps: &str, reuse: &str| {
+        let c = case(
+            "ring-fixed-mu035",
+            &["drop.duration_s=0.1", &format!("bearing.0.friction.epsilon_f_s_per_m={eps}"), &format!("bearing.1.friction.epsilon_f_s_per_m={eps}"), &format!("solver.jacobian_reuse_steps={reuse}")],
+        );
+        let r = simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
+        assert_eq!(r.summary.status, DropStatus::Completed);
+        r.summary
+    };
+    let (shipped, text) = (run("100", "3"), run("1e4", "1"));
+    eprintln!("steps {} vs {}; whirl force {} vs {}", text.steps, shipped.steps, text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
+    assert!(text.backward_whirl && shipped.backward_whirl);
+    assert!((text.steps as f64) < 2.5 * shipped.steps as f64, "{} steps at 1e4 against {} at 100", text.steps, shipped.steps);
+    let (a, b) = (text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
+    assert!((a / b - 1.0).abs() < 5e-3, "whirl force {a} vs {b}");
+}

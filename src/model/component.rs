@@ -97,6 +97,71 @@ pub struct StiffTerm {
     pub spin_torque: f64,
     /// Rates of the component's own states per newton of F: (state index, value).
     pub rates: [(usize, f64); STIFF_TERM_ENTRIES],
+    /// For a friction force `F = N μ(s)` (eq. 25) whose gradient above is
+    /// `N μ'(s) ∇s`: the law itself, for an integrator that treats the
+    /// saturation implicitly instead of its tangent.
+    pub saturation: Option<SlipSaturation>,
+}
+
+/// |ε_f Δs| within which [`SlipSaturation::nearly_linear`] takes the law for its tangent.
+const NEARLY_LINEAR: f64 = 0.03;
+
+/// The regularised friction force `N μ(s)` of a stiff term at slip `s`, m/s,
+/// with the normal force N frozen: what an IMEX stage solves for when the
+/// arctan of eq. (25) bends within a step (at the text's ε_f = 1e4 its knee is
+/// at 1e-4 m/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlipSaturation {
+    friction: crate::model::contact::StribeckFriction,
+    normal_force: f64,
+    slip: f64,
+    /// σ = N μ'(s) and μ(s) at the slip the law is linearised at.
+    sigma: f64,
+    mu: f64,
+}
+
+impl SlipSaturation {
+    pub fn new(friction: crate::model::contact::StribeckFriction, normal_force: f64, slip: f64) -> Self {
+        let (mu, slope) = friction.coefficient_and_slope(slip);
+        Self { friction, normal_force, slip, sigma: normal_force * slope, mu }
+    }
+
+    /// The term's slope σ = N μ'(s), N·s/m: its gradient is σ ∇s.
+    pub fn slope(&self) -> f64 {
+        self.sigma
+    }
+
+    /// The normal force N the law is frozen at, N.
+    pub fn normal_force(&self) -> f64 {
+        self.normal_force
+    }
+
+    /// Largest |μ| the law reaches: μ_s (the Stribeck peak).
+    pub fn peak_coefficient(&self) -> f64 {
+        self.friction.mu_static.abs().max(self.friction.mu_dynamic.abs())
+    }
+
+    /// Whether the law stays near its tangent between the linearisation point
+    /// and coordinate `x = σ Δs`: |ε_f Δs| ≤ 0.03, where the arctan's curvature
+    /// (scale 1/ε_f) bends the increment by at most ε_f|Δs|/2 = 1.5 %. Where
+    /// σ ≤ 0 the term is linear.
+    pub fn nearly_linear(&self, x: f64) -> bool {
+        !(self.sigma > 0.0) || (self.friction.epsilon_f * x / self.sigma).abs() <= NEARLY_LINEAR
+    }
+
+    /// The force increment and its derivative at coordinate `x = σ Δs` (the
+    /// term's linear coordinate): `φ(x) = N [μ(s + x/σ) − μ(s)]`, `φ'(x) =
+    /// N μ'(s + x/σ)/σ`; φ(0) = 0 and φ'(0) = 1, so the tangent is the linear term.
+    /// Where σ ≤ 0 (the Stribeck curve's falling branch) the term stays linear.
+    pub fn increment(&self, x: f64) -> (f64, f64) {
+        let sigma = self.sigma;
+        if !(sigma.is_finite() && sigma > 0.0) {
+            return (x, 1.0);
+        }
+        let (mu, slope) = self.friction.coefficient_and_slope(self.slip + x / sigma);
+        let n = self.normal_force;
+        (n * (mu - self.mu), n * slope / sigma)
+    }
 }
 
 impl StiffTerm {
@@ -147,5 +212,33 @@ pub trait Component {
             }
         }
         out.truncate(k);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::contact::StribeckFriction;
+
+    /// φ(0) = 0 and φ'(0) = 1 (the tangent is the linear term), φ' is φ's
+    /// derivative, and φ saturates at the friction limit however far x goes.
+    /// On the Stribeck curve's falling branch (slope ≤ 0) the term stays linear.
+    #[test]
+    fn a_slip_saturation_starts_on_its_tangent_and_saturates() {
+        let falling = SlipSaturation::new(StribeckFriction { mu_static: 0.4, mu_dynamic: 0.3, epsilon_f: 1e4, delta_f: 1.0 }, 2e3, -0.2);
+        assert!(falling.slope() < 0.0 && falling.increment(7.0) == (7.0, 1.0));
+        for (eps, slip) in [(100.0, 0.0), (1e4, 3e-5), (1e4, -2e-4)] {
+            let law = SlipSaturation::new(StribeckFriction { mu_static: 0.4, mu_dynamic: 0.3, epsilon_f: eps, delta_f: 1.0 }, 2e3, slip);
+            let (phi0, d0) = law.increment(0.0);
+            assert!(phi0 == 0.0 && (d0 - 1.0).abs() < 1e-12, "{phi0} {d0}");
+            let sigma = law.slope();
+            for x in [-3.0 * sigma * 1e-3, 0.5 * sigma * 1e-4, 2.0 * sigma * 1e-2] {
+                let h = 1e-6 * x.abs();
+                let fd = (law.increment(x + h).0 - law.increment(x - h).0) / (2.0 * h);
+                assert!((law.increment(x).1 - fd).abs() < 1e-5 * fd.abs().max(1e-3), "ε {eps}, x {x}: {} vs {fd}", law.increment(x).1);
+            }
+            let limit = 2e3 * (0.4 + law.friction.coefficient(slip).abs());
+            assert!(law.increment(1e12).0.abs() <= limit && law.increment(-1e12).0.abs() <= limit);
+        }
     }
 }

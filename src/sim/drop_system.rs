@@ -357,7 +357,7 @@ impl DropSystem {
                 for &(k, d) in &term.d_states {
                     jac.add_v(o + k, d);
                 }
-                jac.end_term();
+                jac.end_saturating_term(term.saturation);
             }
         }
     }

@@ -15,6 +15,14 @@
 //! implicit stage is one linear solve with `W = I − hγT` by the
 //! Sherman–Morrison–Woodbury identity in the r-dimensional space of the terms.
 //!
+//! A friction term may carry its law ([`crate::model::component::SlipSaturation`]):
+//! its implicit part is then `u φ(vᵀ(y − y_n))`, the friction force's increment
+//! N [μ(s + Δs) − μ(s)] with N frozen, not its tangent, and each stage solves
+//! for it by Newton in the r-dimensional space (from the linear solution,
+//! usually already converged). At the text's ε_f = 1e4 the arctan of eq. (25)
+//! bends within a step; a tangent treatment then chatters across its knee
+//! (docs/validation.md, "Implicit friction saturation").
+//!
 //! Where ROS34PW2 (a third-order W-method, every stiff term implicit) has to
 //! resolve the balls' radial ringing with its own third-order accuracy, this
 //! method leaves everything but the coupling terms to a fourth-order explicit
@@ -95,7 +103,8 @@ pub struct ImexArk {
     pub min_step: f64,
     /// Largest normalised event overshoot accepted at an onset (event units).
     pub onset_tolerance: f64,
-    /// Accepted steps one T serves; refreshed at once when a contact opens or closes.
+    /// Accepted steps one T serves; refreshed at once when a contact opens or
+    /// closes, or when a friction law has bent away from T's tangent.
     pub jacobian_reuse_steps: usize,
 }
 
@@ -142,6 +151,12 @@ impl ImexArk {
         let mut coupling_rows: Vec<f64> = Vec::new();
         let mut q: Vec<Vec<f64>> = vec![Vec::new(); STAGES];
         let mut z: Vec<Vec<f64>> = vec![Vec::new(); STAGES];
+        // φ(z_j): the implicit part's response at stage j (z_j itself for linear terms).
+        let mut zphi: Vec<Vec<f64>> = vec![Vec::new(); STAGES];
+        let mut newton = SaturationNewton { relative: 1e-2 * self.tolerance, ..SaturationNewton::default() };
+        // Where T was built, and each term's coordinate there relative to the step's start.
+        let mut y_built = y0.to_vec();
+        let mut offsets: Vec<f64> = Vec::new();
         let (mut c, mut p, mut w) = (Vec::new(), Vec::new(), Vec::new());
         let mut small = SmallShift::default();
 
@@ -158,16 +173,23 @@ impl ImexArk {
                 for a in 0..r {
                     coupling_rows.extend((0..r).map(|b| coupling[(a, b)]));
                 }
-                for v in q.iter_mut().chain(z.iter_mut()).chain([&mut c, &mut p, &mut w]) {
+                y_built.copy_from_slice(&y);
+                for v in q.iter_mut().chain(z.iter_mut()).chain(zphi.iter_mut()).chain([&mut c, &mut p, &mut w, &mut offsets]) {
                     v.resize(r, 0.0);
                 }
             }
             let r = jac.rank();
             small.refactor(&coupling, h_try * GAMMA);
             let mut singular = small.is_singular();
+            let saturating = r > 0 && jac.saturates();
             if r > 0 {
                 jac.project(&f[0], &mut q[0]);
                 z[0].fill(0.0);
+                zphi[0].fill(0.0);
+                // The offsets of a T built steps before were taken at the end of the last accepted step.
+                if jacobian_age == 0 {
+                    offsets.fill(0.0);
+                }
             }
             for i in 1..STAGES {
                 let (done, rest) = f.split_at_mut(i);
@@ -189,7 +211,7 @@ impl ImexArk {
                     for j in 0..i {
                         let (ai, ae) = (A_I[i][j], A_E[i][j]);
                         for a in 0..r {
-                            c[a] += (ai - ae) * z[j][a];
+                            c[a] += (ai - ae) * zphi[j][a];
                             p[a] += h_try * ae * q[j][a];
                         }
                     }
@@ -199,8 +221,13 @@ impl ImexArk {
                     let (zi, _) = z[i..].split_first_mut().expect("stage in range");
                     zi.copy_from_slice(&p);
                     singular |= !small.solve_in_place(zi);
+                    if saturating && !singular {
+                        // z − hγ C φ(z) = p, from the linear solution.
+                        singular |= !newton.solve(&jac, &coupling, h_try * GAMMA, &p, &offsets, zi);
+                    }
                     for a in 0..r {
-                        w[a] = h_try * c[a] + h_try * GAMMA * zi[a];
+                        zphi[i][a] = if saturating && !jac.nearly_linear(a, offsets[a], zi[a]) { jac.response_from(a, offsets[a], zi[a]).0 } else { zi[a] };
+                        w[a] = h_try * c[a] + h_try * GAMMA * zphi[i][a];
                     }
                     jac.expand_add(&w, &mut y_stage);
                 }
@@ -268,9 +295,82 @@ impl ImexArk {
             jacobian_age += 1;
             if jacobian_age >= self.jacobian_reuse_steps.max(1) {
                 jacobian_fresh = false;
+            } else if saturating && jacobian_fresh {
+                // A frozen T serves on only while each friction law is nearly
+                // its tangent between where T was built and the next step's start.
+                for ((o, a), b) in err_vec.iter_mut().zip(&y).zip(&y_built) {
+                    *o = a - b;
+                }
+                jac.project(&err_vec, &mut offsets);
+                jacobian_fresh = (0..r).all(|k| jac.nearly_linear(k, offsets[k], 0.0));
             }
         }
         Ok(stats)
+    }
+}
+
+
+/// Newton's method on a stage's implicit equation `z − hγ C φ(z) = p` in the
+/// r-dimensional space of the terms, where φ is each term's response (the
+/// friction law's saturation, eq. 25; the identity for linear terms), measured
+/// from the step's start (`offsets`: each term's coordinate there, when T was
+/// built earlier).
+#[derive(Debug, Default)]
+struct SaturationNewton {
+    scaled: nalgebra::DMatrix<f64>,
+    lu: SmallShift,
+    residual: Vec<f64>,
+    response: Vec<(f64, f64)>,
+    /// The residual each row carries from rounding the responses, N.
+    rounding: Vec<f64>,
+    /// Relative residual accepted: a hundredth of the step's tolerance.
+    relative: f64,
+}
+
+/// Newton iterations before a stage is given up (the step is then retried shorter).
+const NEWTON_ITERATIONS: usize = 12;
+
+impl SaturationNewton {
+    /// Overwrites `z` (the linear solution on entry) with the root; false if
+    /// it does not converge. Where every term is nearly linear over its step
+    /// (|ε_f Δs| ≤ 0.03) the linear solution is kept: the stage is then the
+    /// linear split's, whose friction increment errs by at most ε_f|Δs|/2 = 1.5 %.
+    fn solve(&mut self, jac: &LowRankJacobian, coupling: &nalgebra::DMatrix<f64>, h_gamma: f64, p: &[f64], offsets: &[f64], z: &mut [f64]) -> bool {
+        let r = z.len();
+        if (0..r).all(|k| jac.nearly_linear(k, offsets[k], z[k])) {
+            return true;
+        }
+        self.scaled.resize_mut(r, r, 0.0);
+        self.residual.resize(r, 0.0);
+        self.rounding.clear();
+        self.rounding.extend((0..r).map(|a| h_gamma * (0..r).map(|b| coupling[(a, b)].abs() * jac.response_rounding(b)).sum::<f64>()));
+        for _ in 0..NEWTON_ITERATIONS {
+            self.response.clear();
+            self.response.extend((0..r).map(|k| jac.response_from(k, offsets[k], z[k])));
+            let mut converged = true;
+            for a in 0..r {
+                let cphi: f64 = h_gamma * (0..r).map(|b| coupling[(a, b)] * self.response[b].0).sum::<f64>();
+                self.residual[a] = -(z[a] - cphi - p[a]);
+                converged &= self.residual[a].abs() <= self.relative * p[a].abs().max(z[a].abs()).max(cphi.abs()) + self.rounding[a];
+            }
+            if converged {
+                return true;
+            }
+            // J = I − hγ C diag(φ'): S's factorisation with C's columns scaled by φ'.
+            for a in 0..r {
+                for b in 0..r {
+                    self.scaled[(a, b)] = coupling[(a, b)] * self.response[b].1;
+                }
+            }
+            self.lu.refactor(&self.scaled, h_gamma);
+            if !self.lu.solve_in_place(&mut self.residual) {
+                return false;
+            }
+            for (x, d) in z.iter_mut().zip(&self.residual) {
+                *x += d;
+            }
+        }
+        false
     }
 }
 
@@ -327,6 +427,46 @@ mod tests {
         // Without T the explicit part's stability limit (h ≲ 3/c) sets the step.
         let (_, explicit) = run(&StiffDamper { t_factor: 0.0, ..sys }, 1e-4);
         assert!(explicit.steps > 1000 && s1.steps * 4 < explicit.steps, "{} steps with T, {} without", s1.steps, explicit.steps);
+    }
+
+    /// Newton on `z − hγ C φ(z) = p` with a saturating friction term far in
+    /// the stiff range (|hγ C| = 1e4 in the term's own coordinate): the root
+    /// satisfies the equation, and where the force saturates the linear guess
+    /// is off by orders of magnitude.
+    #[test]
+    fn newton_solves_a_saturating_stage_equation() {
+        use crate::model::component::SlipSaturation;
+        use crate::model::contact::StribeckFriction;
+        let law = SlipSaturation::new(StribeckFriction { mu_static: 0.35, mu_dynamic: 0.35, epsilon_f: 1e4, delta_f: 0.0 }, 1e4, 2e-5);
+        let mut jac = LowRankJacobian::new(2);
+        jac.push_sparse([(1, -1.0)], [(1, 1.0)]);
+        jac.clear();
+        jac.add_u(1, -1.0);
+        jac.add_v(1, 1.0);
+        jac.end_saturating_term(Some(law));
+        let coupling = jac.coupling();
+        let h_gamma = 1e4 / (coupling[(0, 0)].abs() * 1.0);
+        // |φ| ≤ N (μ_s + |μ(s)|) ≈ 7e3 N, so beyond |p| ≈ 1e4 × 7e3 the root leaves the linear range.
+        for p in [-1e9, -1e6, 1e-3, 5e5, 2e8] {
+            let mut small = SmallShift::new(&coupling, h_gamma);
+            let mut z = vec![p];
+            assert!(small.solve_in_place(&mut z));
+            let linear = z[0];
+            let nearly_linear = jac.nearly_linear(0, 0.0, linear);
+            assert!(SaturationNewton { relative: 1e-12, ..SaturationNewton::default() }.solve(&jac, &coupling, h_gamma, &[p], &[0.0], &mut z), "p = {p}");
+            let cphi = h_gamma * coupling[(0, 0)] * jac.response(0, z[0]).0;
+            let residual = z[0] - cphi - p;
+            if nearly_linear {
+                // The linear solution is kept; the law's tangent errs by at most ε_f |Δs| / 2 of it.
+                assert_eq!(z[0], linear);
+                assert!(residual.abs() <= 0.015 * p.abs(), "p = {p}: residual {residual}");
+            } else {
+                assert!(residual.abs() < 1e-9 * (p.abs() + cphi.abs()) + 1e-6, "p = {p}: residual {residual}");
+            }
+            if p.abs() > 1e8 {
+                assert!((z[0] - linear).abs() > 10.0 * linear.abs(), "p = {p}: {} vs linear {linear}", z[0]);
+            }
+        }
     }
 
     /// Stability functions of the implicit part at z = −1e8: the method's

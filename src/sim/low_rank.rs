@@ -12,6 +12,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::model::component::SlipSaturation;
 use crate::model::dense_rows::dot4;
 
 /// Rank-one terms `u_k v_kᵀ`. Each column is a sparse part (state index,
@@ -40,6 +41,9 @@ pub struct LowRankJacobian {
     scratch: Vec<f64>,
     shared_dots: Vec<f64>,
     shared_coefs: Vec<f64>,
+    /// Each term's saturating law, if it has one (a friction force; see
+    /// [`SlipSaturation`]): the term is then `u φ(vᵀΔy)` rather than `u vᵀΔy`.
+    saturation: Vec<Option<SlipSaturation>>,
 }
 
 impl LowRankJacobian {
@@ -104,6 +108,50 @@ impl LowRankJacobian {
         self.start_u.len() - 1
     }
 
+    /// Whether any term saturates.
+    pub fn saturates(&self) -> bool {
+        self.saturation.iter().any(Option::is_some)
+    }
+
+    /// How finely term k's response can be computed, N: a saturating term's
+    /// φ is a difference of two friction forces, so it carries their rounding.
+    pub fn response_rounding(&self, k: usize) -> f64 {
+        match self.saturation.get(k).copied().flatten() {
+            Some(law) => 2e-14 * law.normal_force().abs() * law.peak_coefficient(),
+            None => 0.0,
+        }
+    }
+
+    /// Whether term k's response stays near its tangent
+    /// ([`SlipSaturation::nearly_linear`]) between coordinates `offset` and
+    /// `offset + x`: always for a linear term.
+    pub fn nearly_linear(&self, k: usize, offset: f64, x: f64) -> bool {
+        self.saturation.get(k).copied().flatten().is_none_or(|law| law.nearly_linear(offset) && law.nearly_linear(x))
+    }
+
+    /// Term k's response measured from coordinate `offset` (where the step
+    /// starts, when T was built steps before): φ(offset + x) − φ(offset) and
+    /// φ'(offset + x); x and 1 for a linear term.
+    pub fn response_from(&self, k: usize, offset: f64, x: f64) -> (f64, f64) {
+        match self.saturation.get(k).copied().flatten() {
+            Some(law) if offset != 0.0 => {
+                let (a, d) = law.increment(offset + x);
+                (a - law.increment(offset).0, d)
+            }
+            Some(law) => law.increment(x),
+            None => (x, 1.0),
+        }
+    }
+
+    /// Term k's response φ(x) and φ'(x) at its coordinate x = v_kᵀΔy: x and 1
+    /// for a linear term.
+    pub fn response(&self, k: usize, x: f64) -> (f64, f64) {
+        match self.saturation.get(k).copied().flatten() {
+            Some(law) => law.increment(x),
+            None => (x, 1.0),
+        }
+    }
+
     pub fn clear(&mut self) {
         self.entries_u.clear();
         self.entries_v.clear();
@@ -113,6 +161,7 @@ impl LowRankJacobian {
         self.start_v.truncate(1);
         self.start_su.truncate(1);
         self.start_sv.truncate(1);
+        self.saturation.clear();
     }
 
     /// Appends the term `u vᵀ` from its nonzero entries (repeated indices add up).
@@ -141,6 +190,12 @@ impl LowRankJacobian {
 
     /// Closes the term built by [`LowRankJacobian::add_u`] and [`LowRankJacobian::add_v`].
     pub fn end_term(&mut self) {
+        self.end_saturating_term(None);
+    }
+
+    /// Closes the term being built, with its saturating law.
+    pub fn end_saturating_term(&mut self, law: Option<SlipSaturation>) {
+        self.saturation.push(law);
         self.start_u.push(self.entries_u.len());
         self.start_v.push(self.entries_v.len());
         self.start_su.push(self.shared_u.len());

@@ -2,7 +2,7 @@
 //! Hertzian line contact (eq. 22) with Stribeck friction (eqs. 24–27). Shared
 //! by every auxiliary-bearing type whose race the shaft touches.
 
-use crate::model::component::{ContactReport, RotorPort, StiffTerm};
+use crate::model::component::{ContactReport, RotorPort, SlipSaturation, StiffTerm};
 
 use super::line_contact::LineContact;
 use super::stribeck::StribeckFriction;
@@ -155,6 +155,7 @@ impl ShaftRaceContact {
             port_force: [-n[0], -n[1]],
             spin_torque: 0.0,
             rates: [(2, n[0] / race_mass), (3, n[1] / race_mass), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
+            saturation: None,
         });
         let mu = if normal_share { self.friction.coefficient(s.slip) } else { 0.0 };
         let slope = self.friction.slope(s.slip) * s.normal_force;
@@ -179,6 +180,7 @@ impl ShaftRaceContact {
             port_force: [-t[0], -t[1]],
             spin_torque: -r_r,
             rates: [(2, t[0] / race_mass), (3, t[1] / race_mass), (4, r_b / race_inertia), (0, 0.0), (0, 0.0), (0, 0.0)],
+            saturation: (!normal_share).then(|| SlipSaturation::new(self.friction, s.normal_force, s.slip)),
         });
     }
 

@@ -24,6 +24,19 @@ impl StribeckFriction {
             * ((self.mu_static - self.mu_dynamic) / (1.0 + self.delta_f * v.abs()) + self.mu_dynamic)
     }
 
+    /// [`StribeckFriction::coefficient`] and [`StribeckFriction::slope`] at `v`
+    /// with one arctan.
+    pub fn coefficient_and_slope(&self, v: f64) -> (f64, f64) {
+        let spread = self.mu_static - self.mu_dynamic;
+        let denom = 1.0 + self.delta_f * v.abs();
+        let g = spread / denom + self.mu_dynamic;
+        let dg = -spread * self.delta_f * v.signum() / (denom * denom);
+        let ev = self.epsilon_f * v;
+        let atan = ev.atan();
+        let two_over_pi = std::f64::consts::FRAC_2_PI;
+        (two_over_pi * atan * g, two_over_pi * (self.epsilon_f / (1.0 + ev * ev) * g + atan * dg))
+    }
+
     /// Slope dμ/dv of eq. (25), s/m: `(2/π)[ε_f/(1 + ε_f² v²) g(v) + arctan(ε_f v) g'(v)]`
     /// with `g = (μ_s − μ_d)/(1 + δ_f|v|) + μ_d`. At v = 0 it is `(2/π) ε_f μ_s`: the
     /// stiffness of the stick phase.
