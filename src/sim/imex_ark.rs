@@ -18,8 +18,9 @@
 //! A friction term may carry its law ([`crate::model::component::SlipSaturation`]):
 //! its implicit part is then `u φ(vᵀ(y − y_n))`, the friction force's increment
 //! N [μ(s + Δs) − μ(s)] with N frozen, not its tangent, and each stage solves
-//! for it by Newton in the r-dimensional space (from the linear solution,
-//! usually already converged). At the text's ε_f = 1e4 the arctan of eq. (25)
+//! for it by Newton in the r-dimensional space, from the linear solution,
+//! which is kept where every slip moves by |ε_f Δs| ≤ 0.03 (at the shipped
+//! ε_f = 100 nearly always). At the text's ε_f = 1e4 the arctan of eq. (25)
 //! bends within a step; a tangent treatment then chatters across its knee
 //! (docs/validation.md, "Implicit friction saturation").
 //!
