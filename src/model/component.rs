@@ -131,6 +131,11 @@ impl SlipSaturation {
         self.sigma
     }
 
+    /// μ(s) at the slip the law is linearised at.
+    pub fn coefficient(&self) -> f64 {
+        self.mu
+    }
+
     /// The normal force N the law is frozen at, N.
     pub fn normal_force(&self) -> f64 {
         self.normal_force

@@ -146,10 +146,7 @@ impl LowRankJacobian {
     /// Term k's response φ(x) and φ'(x) at its coordinate x = v_kᵀΔy: x and 1
     /// for a linear term.
     pub fn response(&self, k: usize, x: f64) -> (f64, f64) {
-        match self.saturation.get(k).copied().flatten() {
-            Some(law) => law.increment(x),
-            None => (x, 1.0),
-        }
+        self.response_from(k, 0.0, x)
     }
 
     pub fn clear(&mut self) {

@@ -157,8 +157,9 @@ impl ShaftRaceContact {
             rates: [(2, n[0] / race_mass), (3, n[1] / race_mass), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
             saturation: None,
         });
-        let mu = if normal_share { self.friction.coefficient(s.slip) } else { 0.0 };
-        let slope = self.friction.slope(s.slip) * s.normal_force;
+        let law = SlipSaturation::new(self.friction, s.normal_force, s.slip);
+        let mu = if normal_share { law.coefficient() } else { 0.0 };
+        let slope = law.slope();
         // The slip's dependence on the relative position: t turns with it, and
         // ∂(t·Δv)/∂r = −(δ̇/e) t, times F_N μ'(s). Unlike the normal force's
         // turning (order F_N/e) it grows with ε_f: ~3e9 N/m in whirl at the
@@ -180,7 +181,7 @@ impl ShaftRaceContact {
             port_force: [-t[0], -t[1]],
             spin_torque: -r_r,
             rates: [(2, t[0] / race_mass), (3, t[1] / race_mass), (4, r_b / race_inertia), (0, 0.0), (0, 0.0), (0, 0.0)],
-            saturation: (!normal_share).then(|| SlipSaturation::new(self.friction, s.normal_force, s.slip)),
+            saturation: (!normal_share).then_some(law),
         });
     }
 

@@ -41,12 +41,7 @@ impl StribeckFriction {
     /// with `g = (μ_s − μ_d)/(1 + δ_f|v|) + μ_d`. At v = 0 it is `(2/π) ε_f μ_s`: the
     /// stiffness of the stick phase.
     pub fn slope(&self, v: f64) -> f64 {
-        let spread = self.mu_static - self.mu_dynamic;
-        let denom = 1.0 + self.delta_f * v.abs();
-        let g = spread / denom + self.mu_dynamic;
-        let dg = -spread * self.delta_f * v.signum() / (denom * denom);
-        let ev = self.epsilon_f * v;
-        std::f64::consts::FRAC_2_PI * (self.epsilon_f / (1.0 + ev * ev) * g + ev.atan() * dg)
+        self.coefficient_and_slope(v).1
     }
 }
 
