@@ -310,7 +310,6 @@ impl ImexArk {
     }
 }
 
-
 /// Newton's method on a stage's implicit equation `z − hγ C φ(z) = p` in the
 /// r-dimensional space of the terms, where φ is each term's response (the
 /// friction law's saturation, eq. 25; the identity for linear terms), measured
