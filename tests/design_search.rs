@@ -94,9 +94,10 @@ fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_res
     let db = dir.path().join("dc.db");
     optimize(&db, "30");
     let view = StudyView::load(&db, "damper-choice").unwrap();
-    // Every evaluation is stored with its level; the cost is spent as declared.
+    // Every evaluation is stored with its level; the cost is spent as declared
+    // (what is left is less than the dearest proposal: a ball drop with its ring drop, 5.5).
     let cost: f64 = view.all_runs.iter().map(|r| if r.design.fidelity() == Some("ring-0.1s") { 1.0 } else { 4.5 }).sum();
-    assert!(cost <= 30.0 + 1e-9 && cost > 30.0 - 4.5, "cost {cost}");
+    assert!(cost <= 30.0 + 1e-9 && cost > 30.0 - 5.5, "cost {cost}");
     let cheap = view.all_runs.iter().filter(|r| r.design.fidelity() == Some("ring-0.1s")).count();
     let truth = view.all_runs.iter().filter(|r| r.design.fidelity() == Some("ball-0.2s")).count();
     assert!(cheap > truth && truth >= 2, "cheap {cheap}, truth {truth}");

@@ -146,6 +146,16 @@ fn multi_fidelity_cost_accounting_and_only_truth_evaluations_count_as_found() {
         assert_eq!(trace.best_history().last().copied().flatten(), Some(truth_min));
         let cheap_min = trace.0.iter().filter(|r| r.screening).map(|r| r.evaluation.objectives[0]).fold(f64::INFINITY, f64::min);
         assert!(cheap_min < truth_min, "Forrester's cheap level lies below the truth: the test can tell them apart");
+        // The design stays nested: every truth point has also run at the cheap level, and no point runs twice at a level.
+        let at = |r: &catcher::optim::evaluation::Record| (space.surrogate_input(&r.x), r.screening);
+        for r in trace.0.iter().filter(|r| !r.screening) {
+            let s = space.surrogate_input(&r.x);
+            assert!(trace.0.iter().any(|c| c.screening && space.surrogate_input(&c.x) == s), "budget {budget}: truth at {s:?} without its cheap run");
+        }
+        let points: Vec<_> = trace.0.iter().map(at).collect();
+        for (i, p) in points.iter().enumerate() {
+            assert!(!points[..i].contains(p), "budget {budget}: {p:?} ran twice");
+        }
     }
     // Other methods refuse fidelity levels; Nelder–Mead refuses a categorical variable.
     let s = Settings { method: Method::Random, space: space.clone(), objectives: 1, budget: 30, batch: 1, initial: None, seed: 0, reference: None };

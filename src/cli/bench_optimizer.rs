@@ -9,8 +9,8 @@ use super::UsageError;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Test function: branin, hartmann6, zdt1 (two objectives), gramacy (constrained),
-    /// or the two-fidelity forrester-mf and branin-mf (multi- against single-fidelity BO,
-    /// cost ratio 1:10; `--budget` is then single-fidelity BO's truth evaluations, default 10 and 20).
+    /// or the two-fidelity forrester-mf, branin-mf and branin-mf-perdikaris (multi- against single-fidelity BO,
+    /// cost ratio 1:10; `--budget` is then single-fidelity BO's truth evaluations, default 10 and 20 for Branin).
     #[arg(long, required_unless_present = "iteration_cost")]
     pub function: Option<String>,
     /// Instead: time one Bayesian-optimisation iteration (fit + acquisition) after
@@ -92,7 +92,7 @@ fn multi_fidelity(f: catcher::optim::test_functions::MultiFidelityFunction, a: &
     use rayon::prelude::*;
     let budget = a.budget.unwrap_or(match f {
         MultiFidelityFunction::ForresterMf => 10,
-        MultiFidelityFunction::BraninMf => 20,
+        MultiFidelityFunction::BraninMf | MultiFidelityFunction::BraninMfPerdikaris => 20,
     });
     if budget < 2 || a.seeds == 0 {
         return Err(UsageError(format!("--budget must be ≥ 2 and --seeds ≥ 1 (got {budget} and {})", a.seeds)).into());

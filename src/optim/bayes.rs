@@ -25,9 +25,15 @@
 //!   truth. Cheap drops screen a candidate; once the cheap level is known
 //!   at x*, and x* still wins, an expensive drop confirms it. The incumbent
 //!   is the best feasible truth evaluation: screening evaluations never
-//!   count as found. The initial design is nested: a maximin Latin
-//!   hypercube at the cheapest level, each higher level a maximin subset of
-//!   the one below. The budget is in cost units.
+//!   count as found. The design stays nested: the initial design is a
+//!   maximin Latin hypercube at the cheapest level, each higher level a
+//!   maximin subset of the one below, and an evaluation at level l later on
+//!   also runs the levels below l that have not run at that point (for one
+//!   cheap drop per expensive one at most). Only then is the recursive
+//!   co-kriging exact, the truth's predicted variance zero at its own data;
+//!   without it the cheap level's uncertainty at a truth point, ρ²σ²_{l−1},
+//!   stays in the truth's prediction there and the acquisition keeps coming
+//!   back to points already run. The budget is in cost units.
 //!
 //! Every proposal depends only on the data, the seed and the index of the
 //! next evaluation (its random stream), so a run replayed from stored
@@ -81,7 +87,7 @@ impl BayesianOptimizer {
         let max_initial = (budget / space.cost(0)).floor().max(1.0) as usize;
         // Co-kriging levels and the choice correlation add local optima to the
         // likelihood (a level fitted as noise instead of interpolated): more starts.
-        let fit = if space.multi_fidelity() || space.categorical() { FitOptions { restarts: 8, warm_restarts: 3, max_iters: 60 } } else { FitOptions::default() };
+        let fit = if space.multi_fidelity() || space.categorical() { FitOptions { restarts: 8, warm_restarts: 3, max_iters: 60, ..FitOptions::default() } } else { FitOptions::default() };
         Self { space, budget, batch: batch.max(1), initial: initial.clamp(1, max_initial), seed, fit, records: Vec::new(), warm: Vec::new() }
     }
 
@@ -236,17 +242,17 @@ impl BayesianOptimizer {
             let screen = (0..top.min(surrogates.objective.n_levels())).find(|&l| {
                 let gamma = SCREEN_FRACTION * (self.space.cost(l) / self.space.cost(top)).sqrt() * surrogates.objective.spread(l);
                 // A deterministic simulation is never repeated at the same point and level.
-                let done = records.iter().any(|r| self.space.decode(&r.x).level == l && same_point(&self.space.surrogate_input(&r.x), &s))
-                    || chosen.iter().any(|c| c.1 == l && same_point(&self.space.surrogate_input(&c.0), &s));
-                !done && surrogates.objective.predict_level(&s, l).std_dev() > gamma
+                !evaluated(&records, &chosen, &self.space, &s, l) && surrogates.objective.predict_level(&s, l).std_dev() > gamma
             });
             let level = screen.unwrap_or(top);
-            if self.space.cost(level) > budget_left {
+            // Nested: the levels below that have not yet run at x run there too.
+            let below: Vec<usize> = (0..level).filter(|&l| !evaluated(&records, &chosen, &self.space, &s, l)).collect();
+            let cost = self.space.cost(level) + below.iter().map(|&l| self.space.cost(l)).sum::<f64>();
+            if cost > budget_left {
                 break;
             }
-            let x = self.space.at_level(&x, level);
-            budget_left -= self.space.cost(level);
-            chosen.push((x, level));
+            budget_left -= cost;
+            chosen.extend(below.into_iter().chain([level]).map(|l| (self.space.at_level(&x, l), l)));
         }
         chosen.into_iter().map(|(x, _)| x).collect()
     }
@@ -304,6 +310,12 @@ impl BayesianOptimizer {
             None => (state, Some(kv)),
         }
     }
+}
+
+/// Whether surrogate input `s` has run, or is chosen to run, at `level`.
+fn evaluated(records: &[Record], chosen: &[(Vec<f64>, usize)], space: &Space, s: &[f64], level: usize) -> bool {
+    records.iter().any(|r| space.decode(&r.x).level == level && same_point(&space.surrogate_input(&r.x), s))
+        || chosen.iter().any(|c| c.1 == level && same_point(&space.surrogate_input(&c.0), s))
 }
 
 /// Equal up to round-off.

@@ -139,12 +139,22 @@ pub fn iteration_cost(evaluations: usize, dim: usize, batch: usize) -> Iteration
 /// Cost of one truth evaluation in the two-fidelity benchmark (the cheap level costs 1).
 pub const TRUTH_COST: f64 = 10.0;
 
+/// Regrets below this fraction of the truth's range over the box count as
+/// converged: multi-fidelity BO matches single-fidelity BO once its regret
+/// is at most the larger of single-fidelity BO's final regret and this
+/// floor. Without it, runs that both found the minimum are ranked by
+/// differences of 1e-9 (rounding of the GP's interpolation, not search).
+pub const REGRET_FLOOR: f64 = 1e-6;
+
 /// One seed of the two-fidelity benchmark.
 #[derive(Debug, Clone, Serialize)]
 pub struct MultiFidelityRun {
     pub seed: u64,
     /// Single-fidelity BO's regret after its budget of truth evaluations.
     pub single_regret: f64,
+    /// The regret multi-fidelity BO has to reach: `single_regret`, or the
+    /// floor of [`REGRET_FLOOR`] × the truth's range if that is larger.
+    pub target_regret: f64,
     /// Single-fidelity BO's cost (truth evaluations × 10).
     pub single_cost: f64,
     /// Cost at which multi-fidelity BO first matched `single_regret` (`None`: it did not within the same cost).
@@ -208,11 +218,13 @@ pub fn bench_multi_fidelity_seed(function: MultiFidelityFunction, seed: u64, bud
     let space = Space { continuous: d, choices: vec![], costs: vec![1.0, TRUTH_COST] };
     let multi = optimize(AtFidelity { function, space: space.clone() }, &settings(space.clone(), single_cost as usize), |_| {})?;
     let multi_history = regret_by_cost(&multi, &space, TRUTH_COST, function.optimum());
-    let multi_cost_to_match = multi_history.iter().find(|h| h[1] <= single_regret).map(|h| h[0]);
+    let target = single_regret.max(REGRET_FLOOR * function.truth_range());
+    let multi_cost_to_match = multi_history.iter().find(|h| h[1] <= target).map(|h| h[0]);
     let truth_evals = multi.0.iter().filter(|r| !r.screening).count();
     Ok(MultiFidelityRun {
         seed,
         single_regret,
+        target_regret: target,
         single_cost,
         multi_cost_to_match,
         cost_ratio: multi_cost_to_match.map(|c| c / single_cost),

@@ -8,18 +8,34 @@
 //!   μ_l(x)  = ρ_l μ_{l−1}(x) + μ_δl(x),
 //!   σ²_l(x) = ρ_l² σ²_{l−1}(x) + σ²_δl(x),
 //! exact for nested designs (every level-l point also run at l − 1) with
-//! noise-free data, which is how the optimiser places its initial design;
-//! later points need not be nested, and the formula is then the usual
-//! recursive approximation (the level-(l−1) uncertainty at X_l is ignored).
+//! noise-free data, which is how the optimiser places its points; for a
+//! design that is not nested the formula is the usual recursive
+//! approximation (the level-(l−1) uncertainty at X_l is ignored).
 //!
-//! ρ_l maximises the profile likelihood of the residuals y_l − ρ μ_{l−1}(X_l)
-//! (golden section about the least-squares slope), with δ_l's
-//! hyperparameters fitted by [`GaussianProcess::fit_mixed`] at the slope and
-//! again at the chosen ρ_l. With one level this is a plain GP.
+//! ρ_l and a linear trend of δ_l are the coefficients β of a Bayesian
+//! regression on the basis [μ_{l−1}(x), 1, x] with a Gaussian prior
+//! (universal co-kriging with an informative prior, Le Gratiet 2013): δ_l's
+//! hyperparameters maximise the evidence with β integrated out
+//! ([`GaussianProcess::fit_marginal`]), β is then its posterior mean, and the
+//! prediction carries β's posterior covariance. From the first truth point
+//! on the model is proper: with fewer truth points than coefficients it
+//! says how little it knows about ρ instead of fitting one (a likelihood
+//! over ρ from two truth points gave ρ anywhere in −1.4 … 18.7 on
+//! Forrester's pair, where the truth is 2), and with many it is the
+//! generalised least-squares fit. The levels below the truth interpolate
+//! their data. With one level this is a plain GP.
+//!
+//!   μ_l(x)  = h(x)ᵀβ̂ + μ_δl(x),
+//!   σ²_l(x) = E[ρ²] σ²_{l−1}(x) + σ²_δl(x) + uᵀA⁻¹u   (see [`Regression`]).
 
 use rand_chacha::ChaCha8Rng;
 
+use nalgebra::{DMatrix, DVector};
+
 use super::gp::{FitOptions, GaussianProcess, GpError, Hyperparameters, Prediction};
+
+/// Noise-variance bound of the levels below the truth (standardised outputs).
+const CHEAP_NOISE_VARIANCE: f64 = 1e-6;
 
 /// One level's data: surrogate inputs and outputs.
 #[derive(Debug, Clone, Default)]
@@ -37,6 +53,8 @@ struct Level {
     gp: GaussianProcess,
     /// δ_l's linear trend β₀ + Σ β_j x_j over the continuous inputs (empty: none).
     trend: Vec<f64>,
+    /// Levels above the first: the posterior of [ρ, trend] (`None`: level 0).
+    regression: Option<Regression>,
 }
 
 impl Level {
@@ -70,54 +88,33 @@ impl MultiFidelityGp {
         rng: &mut ChaCha8Rng,
     ) -> Result<Self, GpError> {
         let mut levels: Vec<Level> = Vec::with_capacity(data.len());
+        let top = data.len().saturating_sub(1);
         for (l, d) in data.into_iter().enumerate() {
             let warm_l = warm.get(l).and_then(Option::as_ref);
+            // The levels below the truth interpolate their data (σ_n ≤ 1e-3 of
+            // their spread): the recursion takes them as known at the points
+            // above, and a noise-fitted cheap level would leave its noise in
+            // the truth's variance at the truth's own data.
+            let options = if l < top { FitOptions { max_noise_variance: options.max_noise_variance.min(CHEAP_NOISE_VARIANCE), ..options } } else { options };
             let level = if l == 0 {
                 let gp = GaussianProcess::fit_mixed(d.x.clone(), &d.y, categorical, options, warm_l, rng)?;
-                Level { data: d, rho: 1.0, gp, trend: Vec::new() }
+                Level { data: d, rho: 1.0, gp, trend: Vec::new(), regression: None }
             } else {
                 let below = Self { levels: levels.clone() };
-                let m: Vec<f64> = d.x.iter().map(|x| below.predict(x).mean).collect();
                 let n_cont = d.x.first().map_or(0, |x| x.len() - usize::from(categorical));
-                if let Some(beta) = (d.y.len() > n_cont + 2).then(|| trend_regression(&d, &m, n_cont)).flatten() {
-                    // Enough points: ρ and a linear trend of δ by least squares on
-                    // [μ_{l−1}(x), 1, x] (universal co-kriging, Le Gratiet 2013),
-                    // so a cheap level off by a slope and an offset is recognised
-                    // from a handful of truth points; δ's GP models what is left.
-                    let rho = beta[0];
-                    let trend = beta[1..].to_vec();
-                    let r: Vec<f64> = d.y.iter().zip(&m).zip(&d.x).map(|((y, m), x)| y - rho * m - linear_trend(&trend, x)).collect();
-                    let gp = GaussianProcess::fit_mixed(d.x.clone(), &r, categorical, options, warm_l, rng)?;
-                    Level { data: d, rho, gp, trend }
-                } else {
-                    let rho0 = least_squares_slope(&m, &d.y);
-                    let fit_at = |rho: f64, warm: Option<&Hyperparameters>, options: FitOptions, rng: &mut ChaCha8Rng| {
-                        let r: Vec<f64> = d.y.iter().zip(&m).map(|(y, m)| y - rho * m).collect();
-                        GaussianProcess::fit_mixed(d.x.clone(), &r, categorical, options, warm, rng)
-                    };
-                    // Too few points for a trend: ρ by the likelihood of a full δ
-                    // fit at each of 13 values about the least-squares slope, then
-                    // refined by the profile likelihood under the best fit's
-                    // hyperparameters.
-                    let w = 4.0 * rho0.abs().max(1.0);
-                    let mut best: Option<(f64, f64, GaussianProcess)> = None;
-                    let mut warm = warm_l.cloned();
-                    for i in 0..=12 {
-                        let rho = rho0 - w + 2.0 * w * i as f64 / 12.0;
-                        let quick = FitOptions { restarts: options.restarts.min(2), warm_restarts: 1, ..options };
-                        let Ok(gp) = fit_at(rho, warm.as_ref(), quick, rng) else { continue };
-                        let score = gp.ln_marginal_likelihood() - d.y.len() as f64 * gp.output_scale().ln();
-                        warm = Some(gp.hyperparameters().clone());
-                        if best.as_ref().is_none_or(|b| score > b.0) {
-                            best = Some((score, rho, gp));
-                        }
-                    }
-                    let (_, rho_grid, gp_grid) = best.ok_or(GpError::NotPositiveDefinite)?;
-                    let hyper = gp_grid.hyperparameters().clone();
-                    let rho = profile_rho(&d, &m, &hyper, rho_grid, w / 6.0);
-                    let gp = if rho == rho_grid { gp_grid } else { fit_at(rho, Some(&hyper), options, rng)? };
-                    Level { data: d, rho, gp, trend: Vec::new() }
-                }
+                let m: Vec<f64> = d.x.iter().map(|x| below.predict(x).mean).collect();
+                let prior = Prior::new(&d.y, &m, n_cont, below.output_scale());
+                let basis = basis_matrix(&d.x, &m, n_cont);
+                // δ's hyperparameters maximise the evidence with β integrated
+                // out (y − Hb ~ N(0, K_δ + HΣHᵀ)), so a ρ the data cannot
+                // pin down is neither fixed at a guess nor fitted to noise;
+                // then β's posterior follows under that δ.
+                let prior_residual = residuals(&d.y, &basis, &prior.mean);
+                let extra = &basis * DMatrix::from_diagonal(&prior.variance) * basis.transpose();
+                let gp0 = GaussianProcess::fit_marginal(d.x.clone(), &prior_residual, &extra, categorical, options, warm_l, rng)?;
+                let regression = Regression::fit(prior, basis, &gp0, &d.y)?;
+                let gp = gp0.conditioned(d.x.clone(), &residuals(&d.y, &regression.basis, &regression.beta))?;
+                Level { rho: regression.beta[0], trend: regression.beta.iter().skip(1).copied().collect(), data: d, gp, regression: Some(regression) }
             };
             levels.push(level);
         }
@@ -131,7 +128,7 @@ impl MultiFidelityGp {
     pub fn single(gp: GaussianProcess) -> Self {
         let (x, y) = gp.data();
         let data = LevelData { x: x.to_vec(), y: y.to_vec() };
-        Self { levels: vec![Level { data, rho: 1.0, gp, trend: Vec::new() }] }
+        Self { levels: vec![Level { data, rho: 1.0, gp, trend: Vec::new(), regression: None }] }
     }
 
     pub fn n_levels(&self) -> usize {
@@ -157,25 +154,14 @@ impl MultiFidelityGp {
         let mut p = self.levels[0].gp.predict(x);
         for lv in &self.levels[1..=level] {
             let d = lv.gp.predict(x);
-            p = Prediction { mean: lv.rho * p.mean + d.mean + lv.trend_at(x), variance: lv.rho * lv.rho * p.variance + d.variance };
+            // E[ρ²] σ²_{l−1}: ρ's own uncertainty times the level below's.
+            let (rho_var, beta_var) = lv.regression.as_ref().map_or((0.0, 0.0), |r| (r.covariance[(0, 0)], r.variance(&lv.gp, x, p.mean)));
+            p = Prediction {
+                mean: lv.rho * p.mean + d.mean + lv.trend_at(x),
+                variance: (lv.rho * lv.rho + rho_var) * p.variance + d.variance + beta_var,
+            };
         }
         p
-    }
-
-    /// corr(f_level(x), f_top(x)) under the model, in [0, 1]: how much an
-    /// evaluation at `level` tells about the truth at x (Huang et al. 2006).
-    pub fn correlation(&self, x: &[f64], level: usize) -> f64 {
-        let top = self.levels.len() - 1;
-        if level >= top {
-            return 1.0;
-        }
-        let low = self.predict_level(x, level);
-        let truth = self.predict(x);
-        let gain: f64 = self.levels[level + 1..].iter().map(|l| l.rho).product();
-        if truth.variance <= 0.0 {
-            return 0.0;
-        }
-        (gain.abs() * low.variance.max(0.0).sqrt() / truth.variance.sqrt()).clamp(0.0, 1.0)
     }
 
     /// Standard deviation of level `level`'s data (1 where it does not vary).
@@ -201,84 +187,129 @@ impl MultiFidelityGp {
         levels[level].data.x.extend_from_slice(x);
         levels[level].data.y.extend_from_slice(y);
         for l in level..levels.len() {
-            let residual: Vec<f64> = if l == 0 {
-                levels[0].data.y.clone()
-            } else {
-                let below = Self { levels: levels[..l].to_vec() };
-                let lv = &levels[l];
-                lv.data.y.iter().zip(&lv.data.x).map(|(y, x)| y - lv.rho * below.predict(x).mean - lv.trend_at(x)).collect()
-            };
-            let gp = levels[l].gp.conditioned(levels[l].data.x.clone(), &residual)?;
-            levels[l].gp = gp;
+            if l == 0 {
+                levels[0].gp = levels[0].gp.conditioned(levels[0].data.x.clone(), &levels[0].data.y)?;
+                continue;
+            }
+            let below = Self { levels: levels[..l].to_vec() };
+            let lv = &levels[l];
+            let m: Vec<f64> = lv.data.x.iter().map(|x| below.predict(x).mean).collect();
+            let regression = lv.regression.as_ref().expect("a level above the first has its regression");
+            let basis = basis_matrix(&lv.data.x, &m, regression.basis.ncols() - 2);
+            // K depends on the points only: condition first, then β's posterior, then the residuals.
+            let gp = lv.gp.conditioned(lv.data.x.clone(), &lv.data.y)?;
+            let regression = Regression::fit(regression.prior.clone(), basis, &gp, &lv.data.y)?;
+            let gp = gp.conditioned(lv.data.x.clone(), &residuals(&lv.data.y, &regression.basis, &regression.beta))?;
+            let lv = &mut levels[l];
+            lv.rho = regression.beta[0];
+            lv.trend = regression.beta.iter().skip(1).copied().collect();
+            lv.gp = gp;
+            lv.regression = Some(regression);
         }
         Ok(Self { levels })
     }
 }
 
-/// Least-squares [ρ, β₀, β₁ … β_d] of y ≈ ρ m + β₀ + Σ β_j x_j; `None` if
-/// the basis is rank-deficient (e.g. the truth points on a line).
-fn trend_regression(d: &LevelData, m: &[f64], n_cont: usize) -> Option<Vec<f64>> {
-    let n = d.y.len();
-    let p = n_cont + 2;
-    let h = nalgebra::DMatrix::from_fn(n, p, |i, j| match j {
+/// The prior of β = [ρ, β₀, β₁ … β_d] of a level above the first, in the
+/// level's own output units. The levels simulate the same quantity, so ρ is
+/// about 1 (ρ ~ N(1, 1)); the intercept is centred on the mean of y − μ_{l−1}
+/// with a deviation of 10 S, practically flat; each slope over the unit box
+/// has a deviation of 2 S, where S is the spread of the level's data. With
+/// fewer points than coefficients the posterior is proper and the truth's
+/// predictive variance carries what the data leave open about ρ and the trend.
+#[derive(Debug, Clone)]
+struct Prior {
+    mean: DVector<f64>,
+    /// Diagonal of the prior covariance.
+    variance: DVector<f64>,
+}
+
+impl Prior {
+    fn new(y: &[f64], m: &[f64], n_cont: usize, below_scale: f64) -> Self {
+        let n = y.len() as f64;
+        let mean_y = y.iter().sum::<f64>() / n;
+        let spread = (y.iter().map(|v| (v - mean_y).powi(2)).sum::<f64>() / n).sqrt();
+        let scale = if spread > 0.0 { spread } else if below_scale > 0.0 { below_scale } else { 1.0 };
+        let offset = y.iter().zip(m).map(|(y, m)| y - m).sum::<f64>() / n;
+        let p = n_cont + 2;
+        let mean = DVector::from_fn(p, |j, _| match j {
+            0 => 1.0,
+            1 => offset,
+            _ => 0.0,
+        });
+        let variance = DVector::from_fn(p, |j, _| match j {
+            0 => 1.0,
+            1 => (10.0 * scale).powi(2),
+            _ => (2.0 * scale).powi(2),
+        });
+        Self { mean, variance }
+    }
+
+    /// β's posterior given Hᵀ K⁻¹ H and Hᵀ K⁻¹ y: (mean, covariance).
+    fn posterior(&self, hkh: DMatrix<f64>, hky: DVector<f64>) -> Result<(DVector<f64>, DMatrix<f64>), GpError> {
+        let precision = hkh + DMatrix::from_diagonal(&self.variance.map(|v| 1.0 / v));
+        let rhs = hky + self.mean.component_div(&self.variance);
+        let chol = precision.cholesky().ok_or(GpError::NotPositiveDefinite)?;
+        Ok((chol.solve(&rhs), chol.inverse()))
+    }
+}
+
+/// The Bayesian regression part of a level above the first (universal
+/// co-kriging with an informative prior, Le Gratiet 2013, SIAM/ASA J. UQ 1:
+/// 244–269): y_l(x) = h(x)ᵀβ + δ(x), h(x) = [μ_{l−1}(x), 1, x₁ … x_d],
+/// β ~ N(b, Σ) and δ the level's GP. Given δ's hyperparameters,
+///   β | y ~ N(β̂, A⁻¹),  A = Σ⁻¹ + HᵀK⁻¹H,  β̂ = A⁻¹(Σ⁻¹b + HᵀK⁻¹y),
+/// and the prediction adds uᵀA⁻¹u, u = h(x) − HᵀK⁻¹k(x), to δ's variance:
+/// β's uncertainty where the data have not pinned it down.
+#[derive(Debug, Clone)]
+struct Regression {
+    prior: Prior,
+    /// H at the level's data, n × p.
+    basis: DMatrix<f64>,
+    beta: DVector<f64>,
+    /// A⁻¹.
+    covariance: DMatrix<f64>,
+}
+
+impl Regression {
+    /// β's posterior under `gp`'s covariance (its hyperparameters and data points; its outputs do not enter).
+    fn fit(prior: Prior, basis: DMatrix<f64>, gp: &GaussianProcess, y: &[f64]) -> Result<Self, GpError> {
+        let k_inv_h = DMatrix::from_columns(&(0..basis.ncols()).map(|j| gp.solve(&basis.column(j).into_owned())).collect::<Vec<_>>());
+        let k_inv_y = gp.solve(&DVector::from_column_slice(y));
+        let (beta, covariance) = prior.posterior(basis.transpose() * &k_inv_h, basis.transpose() * k_inv_y)?;
+        Ok(Self { prior, basis, beta, covariance })
+    }
+
+    /// uᵀA⁻¹u at x, where the level below predicts `below_mean`.
+    fn variance(&self, gp: &GaussianProcess, x: &[f64], below_mean: f64) -> f64 {
+        let h = basis_row(x, below_mean, self.basis.ncols() - 2);
+        let w = gp.solve(&gp.cross_covariance(x));
+        let u = h - self.basis.transpose() * w;
+        (u.transpose() * &self.covariance * &u)[(0, 0)].max(0.0)
+    }
+}
+
+/// h(x) = [μ_{l−1}(x), 1, x₁ … x_d] (a categorical coordinate after the continuous ones is left out).
+fn basis_row(x: &[f64], below_mean: f64, n_cont: usize) -> DVector<f64> {
+    DVector::from_fn(n_cont + 2, |j, _| match j {
+        0 => below_mean,
+        1 => 1.0,
+        _ => x[j - 2],
+    })
+}
+
+fn basis_matrix(x: &[Vec<f64>], m: &[f64], n_cont: usize) -> DMatrix<f64> {
+    DMatrix::from_fn(x.len(), n_cont + 2, |i, j| match j {
         0 => m[i],
         1 => 1.0,
-        _ => d.x[i][j - 2],
-    });
-    let svd = h.clone().svd(true, true);
-    let s = &svd.singular_values;
-    if s.min() <= 1e-9 * s.max() {
-        return None;
-    }
-    let beta = svd.solve(&nalgebra::DVector::from_column_slice(&d.y), 1e-12).ok()?;
-    Some(beta.iter().copied().collect())
+        _ => x[i][j - 2],
+    })
 }
 
-/// Slope of the least-squares line of y on m; 1 where m does not vary.
-fn least_squares_slope(m: &[f64], y: &[f64]) -> f64 {
-    let n = m.len() as f64;
-    if m.len() < 2 {
-        return 1.0;
-    }
-    let (mm, my) = (m.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxx: f64 = m.iter().map(|v| (v - mm).powi(2)).sum();
-    let sxy: f64 = m.iter().zip(y).map(|(a, b)| (a - mm) * (b - my)).sum();
-    if sxx > 1e-12 * (1.0 + mm * mm) * n { sxy / sxx } else { 1.0 }
-}
-
-/// ρ maximising the likelihood of y − ρ m under δ's hyperparameters, by
-/// golden section on [ρ0 − w, ρ0 + w]. The likelihood includes the Jacobian
-/// −n ln s of the residuals' standardisation, so different ρ are compared in
-/// the same units.
-fn profile_rho(d: &LevelData, m: &[f64], hyper: &Hyperparameters, rho0: f64, w: f64) -> f64 {
-    let score = |rho: f64| -> f64 {
-        let r: Vec<f64> = d.y.iter().zip(m).map(|(y, m)| y - rho * m).collect();
-        match GaussianProcess::new(d.x.clone(), &r, hyper.clone()) {
-            Ok(gp) => gp.ln_marginal_likelihood() - r.len() as f64 * gp.output_scale().ln(),
-            Err(_) => f64::NEG_INFINITY,
-        }
-    };
-    let (mut a, mut b) = (rho0 - w, rho0 + w);
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut e) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fe) = (score(c), score(e));
-    for _ in 0..30 {
-        if fc > fe {
-            b = e;
-            e = c;
-            fe = fc;
-            c = b - g * (b - a);
-            fc = score(c);
-        } else {
-            a = c;
-            c = e;
-            fc = fe;
-            e = a + g * (b - a);
-            fe = score(e);
-        }
-    }
-    let best = 0.5 * (a + b);
-    if score(best) > score(rho0) { best } else { rho0 }
+/// y − Hβ.
+fn residuals(y: &[f64], basis: &DMatrix<f64>, beta: &DVector<f64>) -> Vec<f64> {
+    let fitted = basis * beta;
+    y.iter().zip(fitted.iter()).map(|(y, f)| y - f).collect()
 }
 
 #[cfg(test)]
@@ -316,20 +347,33 @@ mod tests {
     }
 
     #[test]
-    fn correlation_falls_where_the_cheap_level_is_already_known() {
-        let xl: Vec<Vec<f64>> = (0..6).map(|i| vec![i as f64 / 5.0]).collect();
-        let xh = vec![vec![0.0], vec![0.4], vec![1.0]];
-        let f = |x: f64| (4.0 * x).sin();
-        let low = LevelData { y: xl.iter().map(|x| f(x[0]) + 0.2 * x[0]).collect(), x: xl };
-        let high = LevelData { y: xh.iter().map(|x| f(x[0])).collect(), x: xh };
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let mf = MultiFidelityGp::fit(vec![low, high], false, FitOptions::default(), &[], &mut rng).unwrap();
-        assert_eq!(mf.correlation(&[0.5], 1), 1.0);
-        let (at_data, between) = (mf.correlation(&[0.6], 0), mf.correlation(&[0.7], 0));
-        assert!(at_data < between, "{at_data} vs {between}");
-        // The believer at a new low point makes the low level known there.
-        let more = mf.with_extra(0, &[vec![0.7]], &[mf.predict_level(&[0.7], 0).mean]).unwrap();
-        assert!(more.correlation(&[0.7], 0) < 0.5 * between, "{}", more.correlation(&[0.7], 0));
-        assert!((more.predict(&[0.7]).mean - mf.predict(&[0.7]).mean).abs() < 1e-3 * mf.output_scale());
+    fn with_too_few_truth_points_for_rho_and_the_trend_the_truth_stays_within_its_band() {
+        // Forrester's pair, 7 cheap points and only 2 truth points: ρ = 2 and
+        // the trend −20x + 20 cannot both be read from two points. The model
+        // must say so: the truth within 3σ of the prediction everywhere.
+        // (A ρ fitted by likelihood instead gave anything from −1.4 to 18.7
+        // with a confident band.) Three designs of the two truth points.
+        let low_of = |x: f64| 0.5 * forrester(x) + 10.0 * (x - 0.5) - 5.0;
+        let xl: Vec<Vec<f64>> = (0..7).map(|i| vec![i as f64 / 6.0]).collect();
+        for (k, pair) in [[1.0 / 6.0, 4.0 / 6.0], [0.0, 0.5], [2.0 / 6.0, 1.0]].iter().enumerate() {
+            let low = LevelData { y: xl.iter().map(|x| low_of(x[0])).collect(), x: xl.clone() };
+            let xh: Vec<Vec<f64>> = pair.iter().map(|v| vec![*v]).collect();
+            let high = LevelData { y: xh.iter().map(|x| forrester(x[0])).collect(), x: xh.clone() };
+            let mut rng = ChaCha8Rng::seed_from_u64(k as u64);
+            let mf = MultiFidelityGp::fit(vec![low, high], false, FitOptions::default(), &[], &mut rng).unwrap();
+            let rho = mf.rho()[0];
+            assert!(rho.is_finite() && (rho - 1.0).abs() < 1.5, "design {k}: ρ = {rho}");
+            for i in 0..=40 {
+                let x = i as f64 / 40.0;
+                let p = mf.predict(&[x]);
+                let z = (p.mean - forrester(x)).abs() / p.std_dev().max(1e-9);
+                assert!(z < 3.0, "design {k} at {x}: truth {} vs {} ± {}", forrester(x), p.mean, p.std_dev());
+            }
+            // At its own (nested) data the truth is known, to 0.15 % of its range (−6 … 16).
+            for x in &xh {
+                let p = mf.predict(x);
+                assert!((p.mean - forrester(x[0])).abs() < 1e-3 && p.std_dev() < 0.03, "design {k} at {x:?}: {p:?}");
+            }
+        }
     }
 }

@@ -33,11 +33,15 @@ pub struct FitOptions {
     pub warm_restarts: usize,
     /// L-BFGS iterations per start.
     pub max_iters: u64,
+    /// Upper bound of the noise variance σ_n² (standardised outputs; at most
+    /// 1). A small bound makes the GP interpolate its data: the cheap levels
+    /// of a multi-fidelity model, whose data the levels above take as known.
+    pub max_noise_variance: f64,
 }
 
 impl Default for FitOptions {
     fn default() -> Self {
-        Self { restarts: 3, warm_restarts: 1, max_iters: 40 }
+        Self { restarts: 3, warm_restarts: 1, max_iters: 40, max_noise_variance: 1.0 }
     }
 }
 
@@ -157,22 +161,56 @@ impl GaussianProcess {
         warm: Option<&Hyperparameters>,
         rng: &mut ChaCha8Rng,
     ) -> Result<Self, GpError> {
+        Self::fit_inner(x, y, None, categorical, options, warm, rng)
+    }
+
+    /// [`Self::fit_mixed`] for y = f + g, where g is a Gaussian term of known
+    /// covariance `extra` (in y's units², e.g. HΣHᵀ of a regression on a
+    /// basis H with coefficients β ~ N(0, Σ)): the hyperparameters maximise
+    /// the evidence of y under K + `extra`, so g is integrated out, not
+    /// estimated. f has mean zero (a constant belongs in g). The GP returned
+    /// is f's alone, conditioned on y.
+    pub fn fit_marginal(
+        x: Vec<Vec<f64>>,
+        y: &[f64],
+        extra: &DMatrix<f64>,
+        categorical: bool,
+        options: FitOptions,
+        warm: Option<&Hyperparameters>,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Self, GpError> {
+        Self::fit_inner(x, y, Some(extra), categorical, options, warm, rng)
+    }
+
+    fn fit_inner(
+        x: Vec<Vec<f64>>,
+        y: &[f64],
+        extra: Option<&DMatrix<f64>>,
+        categorical: bool,
+        options: FitOptions,
+        warm: Option<&Hyperparameters>,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Self, GpError> {
         let width = x.first().map_or(0, Vec::len);
         check(&x, y, width)?;
         let d = width - usize::from(categorical && width > 0);
         let (mean, scale) = standardisation(y)?;
+        // With a regression term its intercept is the mean: f has mean zero.
+        let mean = if extra.is_some() { 0.0 } else { mean };
         let ys: Vec<f64> = y.iter().map(|v| (v - mean) / scale).collect();
-        let objective = NegLnLikelihood::new(&x, &ys, d, categorical);
+        let ln_noise_max = options.max_noise_variance.ln();
+        let mut objective = NegLnLikelihood::new(&x, &ys, d, categorical, ln_noise_max);
+        objective.extra = extra.map(|c| c / (scale * scale));
         let n_hyper = d + 2 + usize::from(categorical);
         let mut starts: Vec<Vec<f64>> = Vec::new();
         starts.push(match warm {
-            Some(h) if h.length_scales.len() == d && h.category_correlation.is_some() == categorical => to_unconstrained(h),
+            Some(h) if h.length_scales.len() == d && h.category_correlation.is_some() == categorical => to_unconstrained(h, ln_noise_max),
             _ => to_unconstrained(&Hyperparameters {
                 length_scales: vec![0.3; d],
                 signal_variance: 1.0,
                 noise_variance: 1e-4,
                 category_correlation: categorical.then_some(0.5),
-            }),
+            }, ln_noise_max),
         });
         let restarts = if warm.is_some() { options.warm_restarts } else { options.restarts };
         for _ in 0..restarts {
@@ -186,7 +224,7 @@ impl GaussianProcess {
             }
         }
         let hyper = match best {
-            Some((_, u)) => from_unconstrained(&u, d),
+            Some((_, u)) => from_unconstrained(&u, d, ln_noise_max),
             None => return Err(GpError::NotPositiveDefinite),
         };
         Self::with_standardisation(x, y, hyper, mean, scale)
@@ -215,6 +253,17 @@ impl GaussianProcess {
         let v = self.l.solve_lower_triangular(&k).unwrap_or_else(|| DVector::zeros(self.x.len()));
         let variance = (h.signal_variance - v.norm_squared()).max(0.0);
         Prediction { mean: self.y_mean + self.y_scale * mean, variance: self.y_scale * self.y_scale * variance }
+    }
+
+    /// Covariances k(x, x_i) with the data, in output units².
+    pub fn cross_covariance(&self, x: &[f64]) -> DVector<f64> {
+        let s2 = self.y_scale * self.y_scale;
+        DVector::from_iterator(self.x.len(), self.x.iter().map(|xi| s2 * self.hyper.covariance(x, xi)))
+    }
+
+    /// K⁻¹ v with K the data's covariance (noise included) in output units².
+    pub fn solve(&self, v: &DVector<f64>) -> DVector<f64> {
+        solve_cholesky(&self.l, v) / (self.y_scale * self.y_scale)
     }
 
     /// Scale of the outputs the GP was standardised by (their standard deviation), in y's units.
@@ -324,21 +373,21 @@ fn unbounded(v: f64, (lo, hi): (f64, f64)) -> f64 {
 /// distinct choices may be unrelated but never identical.
 const CATEGORY: (f64, f64) = (0.0, 0.999);
 
-fn bounds(i: usize, d: usize) -> (f64, f64) {
+fn bounds(i: usize, d: usize, ln_noise_max: f64) -> (f64, f64) {
     if i < d {
         LN_LENGTH
     } else if i == d {
         LN_SIGNAL
     } else if i == d + 1 {
-        LN_NOISE
+        (LN_NOISE.0, ln_noise_max.clamp(LN_NOISE.0 + 1.0, LN_NOISE.1))
     } else {
         CATEGORY
     }
 }
 
 /// The hyperparameters of unconstrained `u` with `d` length scales (and θ last if `u` has d + 3 entries).
-fn from_unconstrained(u: &[f64], d: usize) -> Hyperparameters {
-    let v: Vec<f64> = u.iter().enumerate().map(|(i, &ui)| bounded(ui, bounds(i, d)).0).collect();
+fn from_unconstrained(u: &[f64], d: usize, ln_noise_max: f64) -> Hyperparameters {
+    let v: Vec<f64> = u.iter().enumerate().map(|(i, &ui)| bounded(ui, bounds(i, d, ln_noise_max)).0).collect();
     Hyperparameters {
         length_scales: v[..d].iter().map(|l| l.exp()).collect(),
         signal_variance: v[d].exp(),
@@ -347,13 +396,13 @@ fn from_unconstrained(u: &[f64], d: usize) -> Hyperparameters {
     }
 }
 
-fn to_unconstrained(h: &Hyperparameters) -> Vec<f64> {
+fn to_unconstrained(h: &Hyperparameters, ln_noise_max: f64) -> Vec<f64> {
     let d = h.length_scales.len();
     let mut v: Vec<f64> = h.length_scales.iter().map(|l| l.ln()).collect();
     v.push(h.signal_variance.ln());
     v.push(h.noise_variance.ln());
     v.extend(h.category_correlation);
-    v.iter().enumerate().map(|(i, x)| unbounded(*x, bounds(i, d))).collect()
+    v.iter().enumerate().map(|(i, x)| unbounded(*x, bounds(i, d, ln_noise_max))).collect()
 }
 
 /// −ln p(y | θ(u)) and its gradient, evaluated together and cached: L-BFGS
@@ -365,18 +414,22 @@ struct NegLnLikelihood<'a> {
     d: usize,
     /// Whether coordinate `d` is a choice (θ is then the last hyperparameter).
     categorical: bool,
+    /// ln of the noise variance's upper bound.
+    ln_noise_max: f64,
+    /// A fixed covariance added to K (standardised units), see [`GaussianProcess::fit_marginal`].
+    extra: Option<DMatrix<f64>>,
     /// (x_a,j − x_b,j)² per dimension j, row-major n×n.
     sq_diff: Vec<Vec<f64>>,
     cache: RefCell<Option<(Vec<f64>, f64, Vec<f64>)>>,
 }
 
 impl<'a> NegLnLikelihood<'a> {
-    fn new(x: &'a [Vec<f64>], y: &[f64], d: usize, categorical: bool) -> Self {
+    fn new(x: &'a [Vec<f64>], y: &[f64], d: usize, categorical: bool, ln_noise_max: f64) -> Self {
         let n = x.len();
         let sq_diff = (0..d)
             .map(|j| (0..n * n).map(|ab| (x[ab / n][j] - x[ab % n][j]).powi(2)).collect())
             .collect();
-        Self { x, y: DVector::from_column_slice(y), d, categorical, sq_diff, cache: RefCell::new(None) }
+        Self { x, y: DVector::from_column_slice(y), d, categorical, ln_noise_max, extra: None, sq_diff, cache: RefCell::new(None) }
     }
 
     /// Cost and gradient at u; +∞ where K cannot be factored.
@@ -393,7 +446,7 @@ impl<'a> NegLnLikelihood<'a> {
 
     fn compute(&self, u: &[f64]) -> (f64, Vec<f64>) {
         let (n, d) = (self.x.len(), self.d);
-        let h = from_unconstrained(u, d);
+        let h = from_unconstrained(u, d, self.ln_noise_max);
         let theta = h.category_correlation.unwrap_or(1.0);
         let inv_l2: Vec<f64> = h.length_scales.iter().map(|l| 1.0 / (l * l)).collect();
         // ρ(r), the length-scale factor and whether the choices differ, for every
@@ -411,6 +464,9 @@ impl<'a> NegLnLikelihood<'a> {
                 k[(b, a)] = h.signal_variance * c * rho;
                 pairs.push((rho, factor, distinct));
             }
+        }
+        if let Some(c) = &self.extra {
+            k += c;
         }
         let Some(l) = cholesky_with_jitter(k) else { return (f64::INFINITY, vec![0.0; u.len()]) };
         let alpha = solve_cholesky(&l, &self.y);
@@ -444,7 +500,7 @@ impl<'a> NegLnLikelihood<'a> {
         let grad = u
             .iter()
             .enumerate()
-            .map(|(i, &ui)| -0.5 * g_theta[i] * bounded(ui, bounds(i, d)).1)
+            .map(|(i, &ui)| -0.5 * g_theta[i] * bounded(ui, bounds(i, d, self.ln_noise_max)).1)
             .collect();
         (cost, grad)
     }
@@ -522,7 +578,7 @@ mod tests {
     fn assert_gradient_matches(x: &[Vec<f64>], y: &[f64], d: usize, categorical: bool, u: &[f64]) {
         let (m, s) = standardisation(y).unwrap();
         let ys: Vec<f64> = y.iter().map(|v| (v - m) / s).collect();
-        let f = NegLnLikelihood::new(x, &ys, d, categorical);
+        let f = NegLnLikelihood::new(x, &ys, d, categorical, 0.0);
         let (_, g) = f.compute(u);
         for i in 0..u.len() {
             let mut up = u.to_vec();

@@ -10,7 +10,7 @@ use super::evaluation::Evaluation;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TestFunction {
-    /// Branin–Hoo on [−5, 10] × [0, 15]; three global minima of 0.397887.
+    /// Branin–Hoo on [−5, 10] × [0, 15]; three global minima of 10/(8π) = 0.397887.
     Branin,
     /// Hartmann 6-D on [0, 1]^6; minimum −3.32237.
     Hartmann6,
@@ -60,7 +60,7 @@ impl TestFunction {
     /// true front against `ZDT1_REFERENCE` (121 − 1/3).
     pub fn optimum(self) -> f64 {
         match self {
-            Self::Branin => 0.397887,
+            Self::Branin => BRANIN_MINIMUM,
             Self::Hartmann6 => -3.32237,
             Self::Zdt1 => ZDT1_REFERENCE[0] * ZDT1_REFERENCE[1] - 1.0 / 3.0,
             Self::GramacyConstrained => 0.5998,
@@ -85,10 +85,22 @@ impl TestFunction {
     }
 }
 
+/// Branin's constants b, c and t.
+const BRANIN_B: f64 = 5.1 / (4.0 * std::f64::consts::PI * std::f64::consts::PI);
+const BRANIN_C: f64 = 5.0 / std::f64::consts::PI;
+const BRANIN_T: f64 = 1.0 / (8.0 * std::f64::consts::PI);
+/// Branin's minimum, 10 t exactly (at x₁ = π, where the square vanishes and cos x₁ = −1).
+const BRANIN_MINIMUM: f64 = 10.0 * BRANIN_T;
+/// Forrester's minimum (golden section to 1e-15 on [0.7, 0.8]).
+const FORRESTER_MINIMUM: f64 = -6.0207400557670825;
+
 fn branin(x1: f64, x2: f64) -> f64 {
-    use std::f64::consts::PI;
-    let (a, b, c, r, s, t) = (1.0, 5.1 / (4.0 * PI * PI), 5.0 / PI, 6.0, 10.0, 1.0 / (8.0 * PI));
-    a * (x2 - b * x1 * x1 + c * x1 - r).powi(2) + s * (1.0 - t) * x1.cos() + s
+    branin_with(x1, x2, BRANIN_B, BRANIN_C, BRANIN_T)
+}
+
+/// Branin–Hoo with a = 1, r = 6, s = 10 and the other constants given.
+fn branin_with(x1: f64, x2: f64, b: f64, c: f64, t: f64) -> f64 {
+    (x2 - b * x1 * x1 + c * x1 - 6.0).powi(2) + 10.0 * (1.0 - t) * x1.cos() + 10.0
 }
 
 fn hartmann6(x: &[f64]) -> f64 {
@@ -143,22 +155,33 @@ mod tests {
 pub enum MultiFidelityFunction {
     /// Forrester, Sóbester & Keane (2007; *Engineering design via surrogate
     /// modelling*, 2008, §8.5): f(x) = (6x − 2)² sin(12x − 4) on [0, 1],
-    /// cheap f_L = 0.5 f + 10(x − 0.5) − 5; minimum −6.020740 at x = 0.757249.
+    /// cheap f_L = 0.5 f + 10(x − 0.5) − 5; minimum −6.0207400557670825 at
+    /// x = 0.7572487577 (golden section to 1e-15). The cheap level's own
+    /// minimum is in the other basin, near x = 0.14.
     ForresterMf,
-    /// Branin–Hoo as the truth, with the low fidelity of Perdikaris et al.
-    /// (2017, Proc. R. Soc. A 473: 20160751), their "medium" level:
-    /// f_L(x) = 10 √f(x − 2) + 2(x₁ − 0.5) − 3(3x₂ − 1) − 1 (a non-linear
-    /// transform of the truth, the harder case for autoregressive co-kriging).
+    /// Branin–Hoo as the truth, with the low fidelity of the multi-fidelity
+    /// BO literature (Kandasamy et al. 2016, NeurIPS, MF-GP-UCB; 2017, ICML,
+    /// BOCA; their Dragonfly library): Branin's constants perturbed,
+    /// b − 0.01, c − 0.1, t + 0.005, at the lowest fidelity z = 0. Its minima
+    /// sit at the truth's x₁, x₂ shifted by 0.05–0.41, where the truth is
+    /// 0.003–0.17 above its minimum.
     BraninMf,
+    /// Branin–Hoo with the low fidelity of Perdikaris et al. (2017, Proc. R.
+    /// Soc. A 473: 20160751), their "medium" level, made for non-linear
+    /// multi-fidelity regression: f_L(x) = 10 √f(x − 2) + 2(x₁ − 0.5)
+    /// − 3(3x₂ − 1) − 1, the truth shifted by (2, 2) under a square root, so
+    /// the cheap level says little about where the truth's minima are.
+    BraninMfPerdikaris,
 }
 
 impl MultiFidelityFunction {
-    pub const NAMES: [&'static str; 2] = ["forrester-mf", "branin-mf"];
+    pub const NAMES: [&'static str; 3] = ["forrester-mf", "branin-mf", "branin-mf-perdikaris"];
 
     pub fn parse(s: &str) -> Option<Self> {
         match s {
             "forrester-mf" => Some(Self::ForresterMf),
             "branin-mf" => Some(Self::BraninMf),
+            "branin-mf-perdikaris" => Some(Self::BraninMfPerdikaris),
             _ => None,
         }
     }
@@ -170,16 +193,26 @@ impl MultiFidelityFunction {
     pub fn dim(self) -> usize {
         match self {
             Self::ForresterMf => 1,
-            Self::BraninMf => 2,
+            Self::BraninMf | Self::BraninMfPerdikaris => 2,
         }
     }
 
     /// The truth's minimum.
     pub fn optimum(self) -> f64 {
         match self {
-            Self::ForresterMf => -6.020740,
-            Self::BraninMf => 0.397887,
+            Self::ForresterMf => FORRESTER_MINIMUM,
+            Self::BraninMf | Self::BraninMfPerdikaris => BRANIN_MINIMUM,
         }
+    }
+
+    /// The truth's maximum less its minimum over the box (a 201-point grid per axis).
+    pub fn truth_range(self) -> f64 {
+        let n = 201;
+        let max = match self.dim() {
+            1 => (0..n).map(|i| self.value(&[i as f64 / (n - 1) as f64], 1)).fold(f64::NEG_INFINITY, f64::max),
+            _ => (0..n * n).map(|k| self.value(&[(k / n) as f64 / (n - 1) as f64, (k % n) as f64 / (n - 1) as f64], 1)).fold(f64::NEG_INFINITY, f64::max),
+        };
+        max - self.optimum()
     }
 
     /// The value at unit-box point `u`, level 0 (cheap) or 1 (truth).
@@ -191,6 +224,10 @@ impl MultiFidelityFunction {
                 if level >= 1 { f } else { 0.5 * f + 10.0 * (x - 0.5) - 5.0 }
             }
             Self::BraninMf => {
+                let (x1, x2) = (-5.0 + 15.0 * u[0], 15.0 * u[1]);
+                if level >= 1 { branin(x1, x2) } else { branin_with(x1, x2, BRANIN_B - 0.01, BRANIN_C - 0.1, BRANIN_T + 0.005) }
+            }
+            Self::BraninMfPerdikaris => {
                 let (x1, x2) = (-5.0 + 15.0 * u[0], 15.0 * u[1]);
                 if level >= 1 { branin(x1, x2) } else { 10.0 * branin(x1 - 2.0, x2 - 2.0).sqrt() + 2.0 * (x1 - 0.5) - 3.0 * (3.0 * x2 - 1.0) - 1.0 }
             }
@@ -224,12 +261,28 @@ mod multi_fidelity_tests {
         assert!((f.value(&[0.757249], 1) - f.optimum()).abs() < 1e-5);
         // f_L = 0.5 f + 10 (x − 0.5) − 5: at x = 0.5, f_L = 0.5 f − 5.
         assert!((f.value(&[0.5], 0) - (0.5 * f.value(&[0.5], 1) - 5.0)).abs() < 1e-12);
-        let b = MultiFidelityFunction::BraninMf;
+        // The golden-section minimum is a minimum to round-off.
+        for dx in [-1e-6, 1e-6] {
+            assert!(f.value(&[0.7572487577134084 + dx], 1) > f.optimum());
+        }
+        let b = MultiFidelityFunction::BraninMfPerdikaris;
         let u = [(std::f64::consts::PI + 5.0) / 15.0, 2.275 / 15.0];
-        assert!((b.value(&u, 1) - b.optimum()).abs() < 1e-5);
+        assert!((b.value(&u, 1) - b.optimum()).abs() < 1e-12);
+        assert!((b.optimum() - 0.397887).abs() < 1e-6);
         // At (x₁, x₂) = (2, 2): f(0, 0) = 55.6021…, f_L = 10√55.6021 + 3 − 15 − 1.
         let u = [7.0 / 15.0, 2.0 / 15.0];
         assert!((b.value(&u, 0) - (10.0 * branin(0.0, 0.0).sqrt() + 3.0 - 15.0 - 1.0)).abs() < 1e-12);
         assert!((branin(0.0, 0.0) - 55.602113).abs() < 1e-5);
+        // Ranges over the box: Forrester 16 sin 8 − min at x = 1; Branin 308.129 at (−5, 0).
+        assert!((f.truth_range() - (16.0 * 8f64.sin() - f.optimum())).abs() < 1e-9);
+        assert!((b.truth_range() - (branin(-5.0, 0.0) - b.optimum())).abs() < 1e-9 && (branin(-5.0, 0.0) - 308.129).abs() < 1e-3);
+        // Kandasamy's low fidelity: at x₁ = π its minimum is 10 (t + 0.005),
+        // on the parabola of its own b and c (x₂ = 2.4905), where the truth is 0.0464 higher than its minimum.
+        let k = MultiFidelityFunction::BraninMf;
+        let pi = std::f64::consts::PI;
+        let x2 = (BRANIN_B - 0.01) * pi * pi - (BRANIN_C - 0.1) * pi + 6.0;
+        let u = [(pi + 5.0) / 15.0, x2 / 15.0];
+        assert!((k.value(&u, 0) - 10.0 * (BRANIN_T + 0.005)).abs() < 1e-12);
+        assert!((k.value(&u, 1) - k.optimum() - 0.046424).abs() < 1e-5, "{}", k.value(&u, 1) - k.optimum());
     }
 }
