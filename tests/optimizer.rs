@@ -165,3 +165,21 @@ fn multi_fidelity_cost_accounting_and_only_truth_evaluations_count_as_found() {
     let e = optimize(TestFunction::Branin, &s, |_| {}).unwrap_err().to_string();
     assert!(e.contains("categorical"), "{e}");
 }
+
+/// The two-fidelity benchmark of issue #19 at the budgets where single-fidelity
+/// BO has converged (to the regret floor) in every seed: multi-fidelity BO
+/// needs at most half its cost, median over 10 seeds, on Forrester's pair and
+/// on Branin with Kandasamy's low fidelity (docs/validation.md, "Design search v2").
+#[test]
+fn multi_fidelity_bo_matches_converged_single_fidelity_bo_at_under_half_the_cost() {
+    use catcher::optim::benchmark::{bench_multi_fidelity_seed, multi_fidelity_report};
+    use catcher::optim::test_functions::MultiFidelityFunction;
+    for (f, budget) in [(MultiFidelityFunction::ForresterMf, 20), (MultiFidelityFunction::BraninMf, 20)] {
+        let runs = (0..10u64).into_par_iter().map(|s| bench_multi_fidelity_seed(f, s, budget).unwrap()).collect();
+        let report = multi_fidelity_report(f, budget, runs);
+        let ratios: Vec<Option<f64>> = report.runs.iter().map(|r| r.cost_ratio).collect();
+        assert_eq!(report.seeds_matched, 10, "{}: {ratios:?}", f.name());
+        let m = report.median_cost_ratio.unwrap();
+        assert!(m <= 0.5, "{}: median cost ratio {m}, {ratios:?}", f.name());
+    }
+}

@@ -114,13 +114,35 @@ fn multi_fidelity(f: catcher::optim::test_functions::MultiFidelityFunction, a: &
         budget as f64 * catcher::optim::benchmark::TRUTH_COST,
         report.cost_ratio_cheap_to_truth
     );
-    println!("{:>5} {:>12} {:>12} {:>10} {:>12} {:>7} {:>7}", "seed", "SF regret", "MF regret", "cost ratio", "MF cost", "truth", "cheap");
+    println!(
+        "{:>5} {:>12} {:>12} {:>12} {:>10} {:>8} {:>8} {:>11} {:>6} {:>6}",
+        "seed", "SF regret", "target", "MF regret", "cost ratio", "MF cost", "SF cost", "first-reach", "truth", "cheap"
+    );
+    let ratio = |v: Option<f64>| v.map_or("never".to_string(), |v| format!("{v:.3}"));
     for r in &report.runs {
-        let ratio = r.cost_ratio.map_or("never".to_string(), |v| format!("{v:.3}"));
         let cost = r.multi_cost_to_match.map_or("-".to_string(), |v| format!("{v:.0}"));
-        println!("{:>5} {:>12.3e} {:>12.3e} {:>10} {:>12} {:>7} {:>7}", r.seed, r.single_regret, r.multi_regret, ratio, cost, r.multi_truth_evaluations, r.multi_cheap_evaluations);
+        println!(
+            "{:>5} {:>12.3e} {:>12.3e} {:>12.3e} {:>10} {:>8} {:>8.0} {:>11} {:>6} {:>6}",
+            r.seed,
+            r.single_regret,
+            r.target_regret,
+            r.multi_regret,
+            ratio(r.cost_ratio),
+            cost,
+            r.single_cost_to_target,
+            ratio(r.first_reach_ratio),
+            r.multi_truth_evaluations,
+            r.multi_cheap_evaluations
+        );
     }
     let m = report.median_cost_ratio.map_or("∞ (most seeds never matched)".to_string(), |v| format!("{v:.3}"));
-    println!("median cost ratio {m} ({} of {} seeds matched single-fidelity BO's final regret); {:.1} s", report.seeds_matched, report.runs.len(), started.elapsed().as_secs_f64());
+    let first = report.median_first_reach_ratio.map_or("∞".to_string(), |v| format!("{v:.3}"));
+    println!(
+        "median cost ratio {m} ({} of {} seeds matched single-fidelity BO's final regret, floored at {:e} of the truth's range); against the cost single-fidelity BO needed to reach it: {first}; {:.1} s",
+        report.seeds_matched,
+        report.runs.len(),
+        catcher::optim::benchmark::REGRET_FLOOR,
+        started.elapsed().as_secs_f64()
+    );
     Ok(())
 }

@@ -161,6 +161,12 @@ pub struct MultiFidelityRun {
     pub multi_cost_to_match: Option<f64>,
     /// (cost / single_cost), `None` as above.
     pub cost_ratio: Option<f64>,
+    /// Cost at which single-fidelity BO itself first reached `target_regret`
+    /// (at most `single_cost`; less when it converged early).
+    pub single_cost_to_target: f64,
+    /// multi_cost_to_match / single_cost_to_target: the stricter comparison,
+    /// against the cost single-fidelity BO actually needed.
+    pub first_reach_ratio: Option<f64>,
     /// Multi-fidelity BO's regret after the same total cost.
     pub multi_regret: f64,
     pub multi_truth_evaluations: usize,
@@ -183,6 +189,8 @@ pub struct MultiFidelityReport {
     /// single-fidelity BO's final regret) / (single-fidelity BO's cost); a
     /// seed that never reached it counts as +∞ (JSON `null` if the median is).
     pub median_cost_ratio: Option<f64>,
+    /// The median of `first_reach_ratio` (JSON `null` if infinite).
+    pub median_first_reach_ratio: Option<f64>,
     pub seeds_matched: usize,
     pub runs: Vec<MultiFidelityRun>,
 }
@@ -220,6 +228,7 @@ pub fn bench_multi_fidelity_seed(function: MultiFidelityFunction, seed: u64, bud
     let multi_history = regret_by_cost(&multi, &space, TRUTH_COST, function.optimum());
     let target = single_regret.max(REGRET_FLOOR * function.truth_range());
     let multi_cost_to_match = multi_history.iter().find(|h| h[1] <= target).map(|h| h[0]);
+    let single_cost_to_target = single_history.iter().find(|h| h[1] <= target).map_or(single_cost, |h| h[0]);
     let truth_evals = multi.0.iter().filter(|r| !r.screening).count();
     Ok(MultiFidelityRun {
         seed,
@@ -228,6 +237,8 @@ pub fn bench_multi_fidelity_seed(function: MultiFidelityFunction, seed: u64, bud
         single_cost,
         multi_cost_to_match,
         cost_ratio: multi_cost_to_match.map(|c| c / single_cost),
+        single_cost_to_target,
+        first_reach_ratio: multi_cost_to_match.map(|c| c / single_cost_to_target),
         multi_regret: multi_history.last().map_or(f64::INFINITY, |h| h[1]),
         multi_truth_evaluations: truth_evals,
         multi_cheap_evaluations: multi.len() - truth_evals,
@@ -240,6 +251,8 @@ pub fn bench_multi_fidelity_seed(function: MultiFidelityFunction, seed: u64, bud
 pub fn multi_fidelity_report(function: MultiFidelityFunction, budget: usize, runs: Vec<MultiFidelityRun>) -> MultiFidelityReport {
     let ratios: Vec<f64> = runs.iter().map(|r| r.cost_ratio.unwrap_or(f64::INFINITY)).collect();
     let m = median(&ratios);
+    let first: Vec<f64> = runs.iter().map(|r| r.first_reach_ratio.unwrap_or(f64::INFINITY)).collect();
+    let mf = median(&first);
     MultiFidelityReport {
         function,
         dim: function.dim(),
@@ -247,6 +260,7 @@ pub fn multi_fidelity_report(function: MultiFidelityFunction, budget: usize, run
         cost_ratio_cheap_to_truth: format!("1:{TRUTH_COST}"),
         optimum: function.optimum(),
         median_cost_ratio: m.is_finite().then_some(m),
+        median_first_reach_ratio: mf.is_finite().then_some(mf),
         seeds_matched: runs.iter().filter(|r| r.cost_ratio.is_some()).count(),
         runs,
     }
