@@ -116,7 +116,7 @@ fn multi_fidelity(f: catcher::optim::test_functions::MultiFidelityFunction, a: &
     );
     println!(
         "{:>5} {:>12} {:>12} {:>12} {:>10} {:>8} {:>8} {:>11} {:>6} {:>6}",
-        "seed", "SF regret", "target", "MF regret", "cost ratio", "MF cost", "SF cost", "first-reach", "truth", "cheap"
+        "seed", "SF regret", "target", "MF regret", "cost ratio", "MF cost", "SF reach", "first-reach", "truth", "cheap"
     );
     let ratio = |v: Option<f64>| v.map_or("never".to_string(), |v| format!("{v:.3}"));
     for r in &report.runs {
