@@ -152,7 +152,7 @@ impl BayesianOptimizer {
         if data.is_empty() {
             return None;
         }
-        let model = MultiFidelityGp::fit(data, self.space.categorical(), self.fit, self.warm(slot), rng).ok()?;
+        let model = MultiFidelityGp::fit(data, self.space.choices.len(), self.fit, self.warm(slot), rng).ok()?;
         self.set_warm(slot, &model);
         Some(model)
     }

@@ -22,8 +22,9 @@
 //! says how little it knows about ρ instead of fitting one (a likelihood
 //! over ρ from two truth points gave ρ anywhere in −1.4 … 18.7 on
 //! Forrester's pair, where the truth is 2), and with many it is the
-//! generalised least-squares fit. The levels below the truth interpolate
-//! their data. With one level this is a plain GP.
+//! generalised least-squares fit. With a categorical variable (the damper
+//! type) each choice has its own ρ ([`Basis`]). The levels below the truth
+//! interpolate their data. With one level this is a plain GP.
 //!
 //!   μ_l(x)  = h(x)ᵀβ̂ + μ_δl(x),
 //!   σ²_l(x) = E[ρ²] σ²_{l−1}(x) + σ²_δl(x) + uᵀA⁻¹u   (see [`Regression`]).
@@ -47,28 +48,10 @@ pub struct LevelData {
 #[derive(Debug, Clone)]
 struct Level {
     data: LevelData,
-    /// ρ_l (1 for level 0, unused).
-    rho: f64,
-    /// GP of f_0 (level 0) or of δ_l less its trend.
+    /// GP of f_0 (level 0) or of δ_l.
     gp: GaussianProcess,
-    /// δ_l's linear trend β₀ + Σ β_j x_j over the continuous inputs (empty: none).
-    trend: Vec<f64>,
-    /// Levels above the first: the posterior of [ρ, trend] (`None`: level 0).
+    /// Levels above the first: the posterior of [ρ…, trend] (`None`: level 0).
     regression: Option<Regression>,
-}
-
-impl Level {
-    fn trend_at(&self, x: &[f64]) -> f64 {
-        linear_trend(&self.trend, x)
-    }
-}
-
-/// β₀ + Σ β_j x_j (0 without coefficients); a categorical coordinate after the continuous ones is not reached.
-fn linear_trend(beta: &[f64], x: &[f64]) -> f64 {
-    match beta.split_first() {
-        Some((b0, b)) => b0 + b.iter().zip(x).map(|(b, x)| b * x).sum::<f64>(),
-        None => 0.0,
-    }
 }
 
 /// The fitted chain of levels.
@@ -79,14 +62,17 @@ pub struct MultiFidelityGp {
 
 impl MultiFidelityGp {
     /// Fits every level in turn. `data` lists the levels cheapest first; each
-    /// needs at least one point. `warm[l]` seeds level l's hyperparameter fit.
+    /// needs at least one point. With `choices` > 0 each point's last
+    /// coordinate is its choice of a categorical variable, (k + ½)/choices,
+    /// and each choice has its own ρ. `warm[l]` seeds level l's hyperparameter fit.
     pub fn fit(
         data: Vec<LevelData>,
-        categorical: bool,
+        choices: usize,
         options: FitOptions,
         warm: &[Option<Hyperparameters>],
         rng: &mut ChaCha8Rng,
     ) -> Result<Self, GpError> {
+        let categorical = choices > 0;
         let mut levels: Vec<Level> = Vec::with_capacity(data.len());
         let top = data.len().saturating_sub(1);
         for (l, d) in data.into_iter().enumerate() {
@@ -98,13 +84,14 @@ impl MultiFidelityGp {
             let options = if l < top { FitOptions { max_noise_variance: options.max_noise_variance.min(CHEAP_NOISE_VARIANCE), ..options } } else { options };
             let level = if l == 0 {
                 let gp = GaussianProcess::fit_mixed(d.x.clone(), &d.y, categorical, options, warm_l, rng)?;
-                Level { data: d, rho: 1.0, gp, trend: Vec::new(), regression: None }
+                Level { data: d, gp, regression: None }
             } else {
                 let below = Self { levels: levels.clone() };
                 let n_cont = d.x.first().map_or(0, |x| x.len() - usize::from(categorical));
                 let m: Vec<f64> = d.x.iter().map(|x| below.predict(x).mean).collect();
-                let prior = Prior::new(&d.y, &m, n_cont, below.output_scale());
-                let basis = basis_matrix(&d.x, &m, n_cont);
+                let spec = Basis { n_cont, choices };
+                let prior = Prior::new(&d.y, &m, spec, below.output_scale());
+                let basis = spec.matrix(&d.x, &m);
                 // δ's hyperparameters maximise the evidence with β integrated
                 // out (y − Hb ~ N(0, K_δ + HΣHᵀ)), so a ρ the data cannot
                 // pin down is neither fixed at a guess nor fitted to noise;
@@ -112,9 +99,9 @@ impl MultiFidelityGp {
                 let prior_residual = residuals(&d.y, &basis, &prior.mean);
                 let extra = &basis * DMatrix::from_diagonal(&prior.variance) * basis.transpose();
                 let gp0 = GaussianProcess::fit_marginal(d.x.clone(), &prior_residual, &extra, categorical, options, warm_l, rng)?;
-                let regression = Regression::fit(prior, basis, &gp0, &d.y)?;
+                let regression = Regression::fit(prior, spec, basis, &gp0, &d.y)?;
                 let gp = gp0.conditioned(d.x.clone(), &residuals(&d.y, &regression.basis, &regression.beta))?;
-                Level { rho: regression.beta[0], trend: regression.beta.iter().skip(1).copied().collect(), data: d, gp, regression: Some(regression) }
+                Level { data: d, gp, regression: Some(regression) }
             };
             levels.push(level);
         }
@@ -128,16 +115,16 @@ impl MultiFidelityGp {
     pub fn single(gp: GaussianProcess) -> Self {
         let (x, y) = gp.data();
         let data = LevelData { x: x.to_vec(), y: y.to_vec() };
-        Self { levels: vec![Level { data, rho: 1.0, gp, trend: Vec::new(), regression: None }] }
+        Self { levels: vec![Level { data, gp, regression: None }] }
     }
 
     pub fn n_levels(&self) -> usize {
         self.levels.len()
     }
 
-    /// ρ_1 … ρ_top.
+    /// ρ_1 … ρ_top (with a categorical variable, the mean over its choices).
     pub fn rho(&self) -> Vec<f64> {
-        self.levels.iter().skip(1).map(|l| l.rho).collect()
+        self.levels.iter().skip(1).map(|l| l.regression.as_ref().map_or(1.0, Regression::mean_rho)).collect()
     }
 
     pub fn hyperparameters(&self, level: usize) -> &Hyperparameters {
@@ -154,12 +141,12 @@ impl MultiFidelityGp {
         let mut p = self.levels[0].gp.predict(x);
         for lv in &self.levels[1..=level] {
             let d = lv.gp.predict(x);
+            let r = lv.regression.as_ref().expect("a level above the first has its regression");
+            let h = r.spec.row(x, p.mean);
+            let k = r.spec.rho_index(x);
+            let (rho, rho_var) = (r.beta[k], r.covariance[(k, k)]);
             // E[ρ²] σ²_{l−1}: ρ's own uncertainty times the level below's.
-            let (rho_var, beta_var) = lv.regression.as_ref().map_or((0.0, 0.0), |r| (r.covariance[(0, 0)], r.variance(&lv.gp, x, p.mean)));
-            p = Prediction {
-                mean: lv.rho * p.mean + d.mean + lv.trend_at(x),
-                variance: (lv.rho * lv.rho + rho_var) * p.variance + d.variance + beta_var,
-            };
+            p = Prediction { mean: h.dot(&r.beta) + d.mean, variance: (rho * rho + rho_var) * p.variance + d.variance + r.variance(&lv.gp, x, &h) };
         }
         p
     }
@@ -176,7 +163,8 @@ impl MultiFidelityGp {
     /// Scale of the truth level's data, for floors of predictive deviations.
     pub fn output_scale(&self) -> f64 {
         let top = &self.levels[self.levels.len() - 1];
-        top.gp.output_scale().max(self.levels[0].gp.output_scale() * top.rho.abs())
+        let rho = top.regression.as_ref().map_or(1.0, Regression::mean_rho);
+        top.gp.output_scale().max(self.levels[0].gp.output_scale() * rho.abs())
     }
 
     /// The same model (hyperparameters, ρ) conditioned on extra points at
@@ -195,14 +183,12 @@ impl MultiFidelityGp {
             let lv = &levels[l];
             let m: Vec<f64> = lv.data.x.iter().map(|x| below.predict(x).mean).collect();
             let regression = lv.regression.as_ref().expect("a level above the first has its regression");
-            let basis = basis_matrix(&lv.data.x, &m, regression.basis.ncols() - 2);
+            let basis = regression.spec.matrix(&lv.data.x, &m);
             // K depends on the points only: condition first, then β's posterior, then the residuals.
             let gp = lv.gp.conditioned(lv.data.x.clone(), &lv.data.y)?;
-            let regression = Regression::fit(regression.prior.clone(), basis, &gp, &lv.data.y)?;
+            let regression = Regression::fit(regression.prior.clone(), regression.spec, basis, &gp, &lv.data.y)?;
             let gp = gp.conditioned(lv.data.x.clone(), &residuals(&lv.data.y, &regression.basis, &regression.beta))?;
             let lv = &mut levels[l];
-            lv.rho = regression.beta[0];
-            lv.trend = regression.beta.iter().skip(1).copied().collect();
             lv.gp = gp;
             lv.regression = Some(regression);
         }
@@ -225,23 +211,15 @@ struct Prior {
 }
 
 impl Prior {
-    fn new(y: &[f64], m: &[f64], n_cont: usize, below_scale: f64) -> Self {
+    fn new(y: &[f64], m: &[f64], spec: Basis, below_scale: f64) -> Self {
         let n = y.len() as f64;
         let mean_y = y.iter().sum::<f64>() / n;
         let spread = (y.iter().map(|v| (v - mean_y).powi(2)).sum::<f64>() / n).sqrt();
         let scale = if spread > 0.0 { spread } else if below_scale > 0.0 { below_scale } else { 1.0 };
         let offset = y.iter().zip(m).map(|(y, m)| y - m).sum::<f64>() / n;
-        let p = n_cont + 2;
-        let mean = DVector::from_fn(p, |j, _| match j {
-            0 => 1.0,
-            1 => offset,
-            _ => 0.0,
-        });
-        let variance = DVector::from_fn(p, |j, _| match j {
-            0 => 1.0,
-            1 => (10.0 * scale).powi(2),
-            _ => (2.0 * scale).powi(2),
-        });
+        let r = spec.n_rho();
+        let mean = DVector::from_fn(spec.width(), |j, _| if j < r { 1.0 } else if j == r { offset } else { 0.0 });
+        let variance = DVector::from_fn(spec.width(), |j, _| if j < r { 1.0 } else if j == r { (10.0 * scale).powi(2) } else { (2.0 * scale).powi(2) });
         Self { mean, variance }
     }
 
@@ -264,6 +242,7 @@ impl Prior {
 #[derive(Debug, Clone)]
 struct Regression {
     prior: Prior,
+    spec: Basis,
     /// H at the level's data, n × p.
     basis: DMatrix<f64>,
     beta: DVector<f64>,
@@ -273,37 +252,63 @@ struct Regression {
 
 impl Regression {
     /// β's posterior under `gp`'s covariance (its hyperparameters and data points; its outputs do not enter).
-    fn fit(prior: Prior, basis: DMatrix<f64>, gp: &GaussianProcess, y: &[f64]) -> Result<Self, GpError> {
+    fn fit(prior: Prior, spec: Basis, basis: DMatrix<f64>, gp: &GaussianProcess, y: &[f64]) -> Result<Self, GpError> {
         let k_inv_h = DMatrix::from_columns(&(0..basis.ncols()).map(|j| gp.solve(&basis.column(j).into_owned())).collect::<Vec<_>>());
         let k_inv_y = gp.solve(&DVector::from_column_slice(y));
         let (beta, covariance) = prior.posterior(basis.transpose() * &k_inv_h, basis.transpose() * k_inv_y)?;
-        Ok(Self { prior, basis, beta, covariance })
+        Ok(Self { prior, spec, basis, beta, covariance })
     }
 
-    /// uᵀA⁻¹u at x, where the level below predicts `below_mean`.
-    fn variance(&self, gp: &GaussianProcess, x: &[f64], below_mean: f64) -> f64 {
-        let h = basis_row(x, below_mean, self.basis.ncols() - 2);
+    /// uᵀA⁻¹u at x with basis row `h`.
+    fn variance(&self, gp: &GaussianProcess, x: &[f64], h: &DVector<f64>) -> f64 {
         let w = gp.solve(&gp.cross_covariance(x));
         let u = h - self.basis.transpose() * w;
         (u.transpose() * &self.covariance * &u)[(0, 0)].max(0.0)
     }
+
+    fn mean_rho(&self) -> f64 {
+        let r = self.spec.n_rho();
+        self.beta.rows(0, r).sum() / r as f64
+    }
 }
 
-/// h(x) = [μ_{l−1}(x), 1, x₁ … x_d] (a categorical coordinate after the continuous ones is left out).
-fn basis_row(x: &[f64], below_mean: f64, n_cont: usize) -> DVector<f64> {
-    DVector::from_fn(n_cont + 2, |j, _| match j {
-        0 => below_mean,
-        1 => 1.0,
-        _ => x[j - 2],
-    })
+/// The regression basis h(x) = [ρ's column(s), 1, x₁ … x_d]. Without a
+/// categorical variable one column μ_{l−1}(x); with m choices m columns, the
+/// one of x's choice holding μ_{l−1}(x) and the others 0: each choice (damper
+/// type) relates the cheap level to the truth by its own ρ, each with the
+/// prior N(1, 1), so a choice whose truth has not run keeps ρ's prior.
+#[derive(Debug, Clone, Copy)]
+struct Basis {
+    n_cont: usize,
+    choices: usize,
 }
 
-fn basis_matrix(x: &[Vec<f64>], m: &[f64], n_cont: usize) -> DMatrix<f64> {
-    DMatrix::from_fn(x.len(), n_cont + 2, |i, j| match j {
-        0 => m[i],
-        1 => 1.0,
-        _ => x[i][j - 2],
-    })
+impl Basis {
+    fn n_rho(&self) -> usize {
+        self.choices.max(1)
+    }
+
+    fn width(&self) -> usize {
+        self.n_rho() + 1 + self.n_cont
+    }
+
+    /// The column of x's ρ.
+    fn rho_index(&self, x: &[f64]) -> usize {
+        if self.choices == 0 { 0 } else { ((x[self.n_cont] * self.choices as f64).floor() as usize).min(self.choices - 1) }
+    }
+
+    fn row(&self, x: &[f64], below_mean: f64) -> DVector<f64> {
+        let (r, k) = (self.n_rho(), self.rho_index(x));
+        DVector::from_fn(self.width(), |j, _| if j < r { if j == k { below_mean } else { 0.0 } } else if j == r { 1.0 } else { x[j - r - 1] })
+    }
+
+    fn matrix(&self, x: &[Vec<f64>], m: &[f64]) -> DMatrix<f64> {
+        let mut h = DMatrix::zeros(x.len(), self.width());
+        for (i, (x, m)) in x.iter().zip(m).enumerate() {
+            h.set_row(i, &self.row(x, *m).transpose());
+        }
+        h
+    }
 }
 
 /// y − Hβ.
@@ -330,7 +335,7 @@ mod tests {
         let low = LevelData { y: xl.iter().map(|x| a * forrester(x[0]) + b).collect(), x: xl };
         let high = LevelData { y: xh.iter().map(|x| forrester(x[0])).collect(), x: xh };
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let mf = MultiFidelityGp::fit(vec![low, high], false, FitOptions::default(), &[], &mut rng).unwrap();
+        let mf = MultiFidelityGp::fit(vec![low, high], 0, FitOptions::default(), &[], &mut rng).unwrap();
         let rho = mf.rho()[0];
         assert!((rho - 1.0 / a).abs() < 0.02 * (1.0 / a), "ρ = {rho}, expected {}", 1.0 / a);
         // The truth predicted between the five high points, from the 21 low
@@ -360,7 +365,7 @@ mod tests {
             let xh: Vec<Vec<f64>> = pair.iter().map(|v| vec![*v]).collect();
             let high = LevelData { y: xh.iter().map(|x| forrester(x[0])).collect(), x: xh.clone() };
             let mut rng = ChaCha8Rng::seed_from_u64(k as u64);
-            let mf = MultiFidelityGp::fit(vec![low, high], false, FitOptions::default(), &[], &mut rng).unwrap();
+            let mf = MultiFidelityGp::fit(vec![low, high], 0, FitOptions::default(), &[], &mut rng).unwrap();
             let rho = mf.rho()[0];
             assert!(rho.is_finite() && (rho - 1.0).abs() < 1.5, "design {k}: ρ = {rho}");
             for i in 0..=40 {
@@ -373,6 +378,31 @@ mod tests {
             for x in &xh {
                 let p = mf.predict(x);
                 assert!((p.mean - forrester(x[0])).abs() < 1e-3 && p.std_dev() < 0.03, "design {k} at {x:?}: {p:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn each_choice_relates_the_levels_by_its_own_rho() {
+        // Two choices (coordinate 1 at ¼ and ¾): the truth is 2 × the cheap
+        // level under the first and 0.5 × under the second, f_L = sin 4u + u.
+        let low_of = |u: f64| (4.0 * u).sin() + u;
+        let truth = |u: f64, c: usize| if c == 0 { 2.0 * low_of(u) } else { 0.5 * low_of(u) };
+        let at = |u: f64, c: usize| vec![u, (c as f64 + 0.5) / 2.0];
+        let xl: Vec<Vec<f64>> = (0..2).flat_map(|c| (0..9).map(move |i| at(i as f64 / 8.0, c))).collect();
+        let xh: Vec<Vec<f64>> = (0..2).flat_map(|c| [0.0, 0.35, 0.7, 1.0].into_iter().map(move |u| at(u, c))).collect();
+        let c_of = |x: &[f64]| usize::from(x[1] > 0.5);
+        let low = LevelData { y: xl.iter().map(|x| low_of(x[0])).collect(), x: xl };
+        let high = LevelData { y: xh.iter().map(|x| truth(x[0], c_of(x))).collect(), x: xh };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mf = MultiFidelityGp::fit(vec![low, high], 2, FitOptions::default(), &[], &mut rng).unwrap();
+        let beta = &mf.levels[1].regression.as_ref().unwrap().beta;
+        assert!((beta[0] - 2.0).abs() < 0.1 && (beta[1] - 0.5).abs() < 0.1, "ρ per choice: {} and {}", beta[0], beta[1]);
+        for c in 0..2 {
+            for i in 0..=20 {
+                let u = i as f64 / 20.0;
+                let p = mf.predict(&at(u, c));
+                assert!((p.mean - truth(u, c)).abs() < 0.05, "choice {c} at {u}: {} vs {}", p.mean, truth(u, c));
             }
         }
     }
