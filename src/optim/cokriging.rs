@@ -99,8 +99,7 @@ impl MultiFidelityGp {
                 let prior_residual = residuals(&d.y, &basis, &prior.mean);
                 let extra = &basis * DMatrix::from_diagonal(&prior.variance) * basis.transpose();
                 let gp0 = GaussianProcess::fit_marginal(d.x.clone(), &prior_residual, &extra, categorical, options, warm_l, rng)?;
-                let regression = Regression::fit(prior, spec, basis, &gp0, &d.y)?;
-                let gp = gp0.conditioned(d.x.clone(), &residuals(&d.y, &regression.basis, &regression.beta))?;
+                let (regression, gp) = Regression::fit(prior, spec, basis, &gp0, &d)?;
                 Level { data: d, gp, regression: Some(regression) }
             };
             levels.push(level);
@@ -153,10 +152,7 @@ impl MultiFidelityGp {
 
     /// Standard deviation of level `level`'s data (1 where it does not vary).
     pub fn spread(&self, level: usize) -> f64 {
-        let y = &self.levels[level].data.y;
-        let n = y.len().max(1) as f64;
-        let mean = y.iter().sum::<f64>() / n;
-        let sd = (y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+        let sd = population_sd(&self.levels[level].data.y);
         if sd > 0.0 { sd } else { 1.0 }
     }
 
@@ -184,10 +180,9 @@ impl MultiFidelityGp {
             let m: Vec<f64> = lv.data.x.iter().map(|x| below.predict(x).mean).collect();
             let regression = lv.regression.as_ref().expect("a level above the first has its regression");
             let basis = regression.spec.matrix(&lv.data.x, &m);
-            // K depends on the points only: condition first, then β's posterior, then the residuals.
+            // K depends on the points only: condition on them first.
             let gp = lv.gp.conditioned(lv.data.x.clone(), &lv.data.y)?;
-            let regression = Regression::fit(regression.prior.clone(), regression.spec, basis, &gp, &lv.data.y)?;
-            let gp = gp.conditioned(lv.data.x.clone(), &residuals(&lv.data.y, &regression.basis, &regression.beta))?;
+            let (regression, gp) = Regression::fit(regression.prior.clone(), regression.spec, basis, &gp, &lv.data)?;
             let lv = &mut levels[l];
             lv.gp = gp;
             lv.regression = Some(regression);
@@ -196,7 +191,7 @@ impl MultiFidelityGp {
     }
 }
 
-/// The prior of β = [ρ, β₀, β₁ … β_d] of a level above the first, in the
+/// The prior of β = [ρ (one per choice), β₀, β₁ … β_d] of a level above the first, in the
 /// level's own output units. The levels simulate the same quantity, so ρ is
 /// about 1 (ρ ~ N(1, 1)); the intercept is centred on the mean of y − μ_{l−1}
 /// with a deviation of 10 S, practically flat; each slope over the unit box
@@ -213,8 +208,7 @@ struct Prior {
 impl Prior {
     fn new(y: &[f64], m: &[f64], spec: Basis, below_scale: f64) -> Self {
         let n = y.len() as f64;
-        let mean_y = y.iter().sum::<f64>() / n;
-        let spread = (y.iter().map(|v| (v - mean_y).powi(2)).sum::<f64>() / n).sqrt();
+        let spread = population_sd(y);
         let scale = if spread > 0.0 { spread } else if below_scale > 0.0 { below_scale } else { 1.0 };
         let offset = y.iter().zip(m).map(|(y, m)| y - m).sum::<f64>() / n;
         let r = spec.n_rho();
@@ -251,12 +245,15 @@ struct Regression {
 }
 
 impl Regression {
-    /// β's posterior under `gp`'s covariance (its hyperparameters and data points; its outputs do not enter).
-    fn fit(prior: Prior, spec: Basis, basis: DMatrix<f64>, gp: &GaussianProcess, y: &[f64]) -> Result<Self, GpError> {
+    /// β's posterior under `gp`'s covariance (its hyperparameters and data
+    /// points; its outputs do not enter), and δ's GP: `gp` conditioned on
+    /// the residuals y − Hβ̂ of `data`.
+    fn fit(prior: Prior, spec: Basis, basis: DMatrix<f64>, gp: &GaussianProcess, data: &LevelData) -> Result<(Self, GaussianProcess), GpError> {
         let k_inv_h = DMatrix::from_columns(&(0..basis.ncols()).map(|j| gp.solve(&basis.column(j).into_owned())).collect::<Vec<_>>());
-        let k_inv_y = gp.solve(&DVector::from_column_slice(y));
+        let k_inv_y = gp.solve(&DVector::from_column_slice(&data.y));
         let (beta, covariance) = prior.posterior(basis.transpose() * &k_inv_h, basis.transpose() * k_inv_y)?;
-        Ok(Self { prior, spec, basis, beta, covariance })
+        let delta = gp.conditioned(data.x.clone(), &residuals(&data.y, &basis, &beta))?;
+        Ok((Self { prior, spec, basis, beta, covariance }, delta))
     }
 
     /// uᵀA⁻¹u at x with basis row `h`.
@@ -309,6 +306,13 @@ impl Basis {
         }
         h
     }
+}
+
+/// Standard deviation of `y` about its mean, over n (0 for none).
+fn population_sd(y: &[f64]) -> f64 {
+    let n = y.len().max(1) as f64;
+    let mean = y.iter().sum::<f64>() / n;
+    (y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt()
 }
 
 /// y − Hβ.
