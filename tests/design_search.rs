@@ -61,6 +61,10 @@ fn bad_categorical_and_fidelity_input_is_refused_naming_the_field() {
         (GRID.replace("path = \"bearing.friction.mu_dynamic\"", "path = \"bearing.friction.mu_dynamic\"\nwhen = \"sfd\""), "'sfd' is not a choice"),
         (format!("{GRID}\n[[fidelity]]\nname = \"a\"\ncost = 1\n[[fidelity]]\nname = \"b\"\ncost = 2\n"), "belong to optimised studies"),
         (text.replace("method = \"bo\"", "method = \"nelder-mead\""), "multi-fidelity search needs bo"),
+        // The log scale needs a positive metric; a life is searched on no other.
+        (text.replace("metric = \"peak_contact_force_n\"", "metric = \"min_whirl_frequency_hz\""), "objective[0].scale"),
+        (text.replace("metric = \"peak_contact_force_n\"", "metric = \"life_drops\"").replace("scale = \"log\"", "scale = \"linear\""), "log scale only"),
+        (text.replace("scale = \"log\"", "scale = \"ln\""), "unknown variant `ln`"),
     ];
     for (t, needle) in cases {
         let e = StudySpec::parse(&t, "t").unwrap_err().to_string();

@@ -135,7 +135,10 @@ fn multi_fidelity_cost_accounting_and_only_truth_evaluations_count_as_found() {
         let s = Settings { method: Method::Bo, space: space.clone(), objectives: 1, budget, batch: 2, initial: None, seed: 3, reference: None };
         let trace = optimize(AtFidelity { function: MultiFidelityFunction::ForresterMf, space: space.clone() }, &s, |_| {}).unwrap();
         let cost: f64 = trace.0.iter().map(|r| space.cost_of(&r.x)).sum();
-        assert!(cost <= budget as f64 && cost > budget as f64 - 10.0, "budget {budget}: spent {cost}");
+        // The run ends at the first point the budget cannot pay for (a shorter
+        // run stays a prefix of a longer one): what is left is less than the
+        // dearest proposal, a truth point with its cheap run (11).
+        assert!(cost <= budget as f64 && cost > budget as f64 - 11.0, "budget {budget}: spent {cost}");
         assert!(trace.0.iter().all(|r| r.screening == space.screening(&r.x)));
         assert!(trace.0.iter().any(|r| r.screening) && trace.0.iter().any(|r| !r.screening), "both levels used");
         // The best is the best truth evaluation, never a (lower, biased) cheap one.
@@ -181,5 +184,57 @@ fn multi_fidelity_bo_matches_converged_single_fidelity_bo_at_under_half_the_cost
         assert_eq!(report.seeds_matched, 10, "{}: {ratios:?}", f.name());
         let m = report.median_cost_ratio.unwrap();
         assert!(m <= 0.5, "{}: median cost ratio {m}, {ratios:?}", f.name());
+    }
+}
+
+/// A mixed two-fidelity problem for the initial design: choice 0 has no
+/// continuous variables (a constant, poor), choice 1 varies u0 (good), choice
+/// 2 varies u1 (poor); the cheap level is the truth scaled and shifted.
+struct MixedPair {
+    space: Space,
+}
+impl CostFunction for MixedPair {
+    type Param = Vec<f64>;
+    type Output = Evaluation;
+    fn cost(&self, x: &Vec<f64>) -> Result<Evaluation, Error> {
+        let p = self.space.decode(x);
+        let truth = match p.choice {
+            Some(0) => 8.0,
+            Some(1) => 1.0 + (p.u[0] - 0.3).powi(2),
+            _ => 5.0 + (p.u[1] - 0.6).powi(2),
+        };
+        Ok(Evaluation::new(vec![if p.level == 0 { 0.8 * truth + 0.5 } else { truth }], vec![]))
+    }
+}
+
+/// The initial design over a categorical variable (docs/validation.md,
+/// "Design search v2"): the cheap level is stratified by choice (a choice
+/// without continuous variables runs once, the others in proportion to their
+/// active variables plus one), and the truth runs where the cheap level
+/// ranked best: at its best point first, then only among the better half.
+#[test]
+fn a_categorical_initial_design_runs_each_choice_in_proportion_and_confirms_the_cheap_leaders() {
+    let space = Space { continuous: 2, choices: vec![vec![false, false], vec![true, false], vec![false, true]], costs: vec![1.0, 5.0] };
+    for seed in 0..4 {
+        let s = Settings { method: Method::Bo, space: space.clone(), objectives: 1, budget: 30, batch: 2, initial: None, seed, reference: None };
+        let trace = optimize(MixedPair { space: space.clone() }, &s, |_| {}).unwrap();
+        // 2d + 2 = 8 cheap points (the choice counts as one input), then a quarter of them (2) at the truth.
+        let (cheap, truth) = (&trace.0[..8], &trace.0[8..10]);
+        assert!(cheap.iter().all(|r| r.screening) && truth.iter().all(|r| !r.screening), "seed {seed}");
+        let count = |c: usize| cheap.iter().filter(|r| space.decode(&r.x).choice == Some(c)).count();
+        assert_eq!((count(0), count(1), count(2)), (1, 4, 3), "seed {seed}: one constant point, the rest shared 2 : 2 (largest remainder)");
+        // Each choice's active variable is a Latin hypercube: one point per stratum.
+        for (c, j, n) in [(1usize, 0usize, 4usize), (2, 1, 3)] {
+            let mut strata: Vec<usize> = cheap.iter().filter(|r| space.decode(&r.x).choice == Some(c)).map(|r| (space.decode(&r.x).u[j] * n as f64) as usize).collect();
+            strata.sort();
+            assert_eq!(strata, (0..n).collect::<Vec<_>>(), "seed {seed}, choice {c}");
+        }
+        let mut order: Vec<usize> = (0..8).collect();
+        order.sort_by(|&a, &b| cheap[a].evaluation.objectives[0].total_cmp(&cheap[b].evaluation.objectives[0]));
+        let same = |a: &[f64], b: &[f64]| space.surrogate_input(a) == space.surrogate_input(b);
+        assert!(same(&truth[0].x, &cheap[order[0]].x), "seed {seed}: the first truth point is the cheap level's best");
+        for t in truth {
+            assert!(order[..4].iter().any(|&i| same(&t.x, &cheap[i].x)), "seed {seed}: a truth point outside the cheap level's better half");
+        }
     }
 }

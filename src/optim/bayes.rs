@@ -3,6 +3,8 @@
 //! constrained log expected improvement, in batches for the cores.
 //!
 //! - Initial design: a maximin Latin hypercube of `initial` points.
+//! - A run ends after the batch in which the budget cannot pay for a point,
+//!   so a run with a smaller budget is a prefix of one with a larger.
 //! - One objective: EI of the GP of that objective.
 //! - Two or more: ParEGO (Knowles 2006) — each proposal draws weights λ on
 //!   the simplex and minimises the augmented Chebyshev scalarisation
@@ -26,8 +28,10 @@
 //!   at x*, and x* still wins, an expensive drop confirms it. The incumbent
 //!   is the best feasible truth evaluation: screening evaluations never
 //!   count as found. The design stays nested: the initial design is a
-//!   maximin Latin hypercube at the cheapest level, each higher level a
-//!   maximin subset of the one below, and an evaluation at level l later on
+//!   maximin Latin hypercube at the cheapest level (per choice with a
+//!   categorical variable), each higher level a subset of the one below
+//!   that starts at its best point (`run_initial_design`),
+//!   and an evaluation at level l later on
 //!   also runs the levels below l that have not run at that point (for one
 //!   cheap drop per expensive one at most). Only then is the recursive
 //!   co-kriging exact, the truth's predicted variance zero at its own data;
@@ -73,6 +77,8 @@ pub struct BayesianOptimizer {
     records: Vec<Record>,
     /// Last fitted hyperparameters per surrogate (objective, each constraint, success) and level.
     warm: Vec<Vec<Option<Hyperparameters>>>,
+    /// The last proposal met a point the budget cannot pay for: the run ends after its batch.
+    last_batch: bool,
 }
 
 impl BayesianOptimizer {
@@ -88,7 +94,7 @@ impl BayesianOptimizer {
         // Co-kriging levels and the choice correlation add local optima to the
         // likelihood (a level fitted as noise instead of interpolated): more starts.
         let fit = if space.multi_fidelity() || space.categorical() { FitOptions { restarts: 8, warm_restarts: 3, max_iters: 60, ..FitOptions::default() } } else { FitOptions::default() };
-        Self { space, budget, batch: batch.max(1), initial: initial.clamp(1, max_initial), seed, fit, records: Vec::new(), warm: Vec::new() }
+        Self { space, budget, batch: batch.max(1), initial: initial.clamp(1, max_initial), seed, fit, records: Vec::new(), warm: Vec::new(), last_batch: false }
     }
 
     /// The default initial design size for `dim` inputs: 2d + 2, at least 4.
@@ -249,6 +255,11 @@ impl BayesianOptimizer {
             let below: Vec<usize> = (0..level).filter(|&l| !evaluated(&records, &chosen, &self.space, &s, l)).collect();
             let cost = self.space.cost(level) + below.iter().map(|&l| self.space.cost(l)).sum::<f64>();
             if cost > budget_left {
+                // The run ends after this batch: a later proposal round would
+                // see other data than a run with a larger budget, whose batch
+                // goes on with this point, and resume by replay needs the
+                // shorter run to be a prefix of the longer.
+                self.last_batch = true;
                 break;
             }
             budget_left -= cost;
@@ -263,32 +274,55 @@ impl BayesianOptimizer {
         uniform(n, self.space.width(), rng).into_iter().map(|x| self.space.at_level(&x, self.space.top())).collect()
     }
 
-    /// The nested initial design: `initial` maximin points at level 0 and, at
-    /// each level above, a maximin subset of a quarter of the points below
-    /// (at least two): the cheap level maps the space, the truth calibrates it.
+    /// The cheap level's initial design: `initial` maximin points (per choice
+    /// with a categorical variable), as unit vectors without the level.
     fn initial_design(&self) -> Vec<Vec<f64>> {
         let mut rng = self.rng(INITIAL_STREAM);
-        let d = self.space.continuous + usize::from(self.space.categorical());
-        let raw = maximin_latin_hypercube(self.initial, d, 50, &mut rng);
-        let encode = |v: &[f64], level: usize| {
-            let mut x = v.to_vec();
-            if self.space.multi_fidelity() {
-                x.push(0.0);
-            }
-            self.space.at_level(&x, level)
-        };
-        let mut points: Vec<Vec<f64>> = raw.iter().map(|v| encode(v, 0)).collect();
-        let mut previous: Vec<usize> = (0..raw.len()).collect();
-        let mut spent: f64 = points.len() as f64 * self.space.cost(0);
+        if self.space.categorical() {
+            per_choice_design(&self.space, self.initial, &mut rng)
+        } else {
+            maximin_latin_hypercube(self.initial, self.space.continuous, 50, &mut rng)
+        }
+    }
+
+    /// `raw` (a unit vector without its level) at `level`.
+    fn at(&self, raw: &[f64], level: usize) -> Vec<f64> {
+        let mut x = raw.to_vec();
+        if self.space.multi_fidelity() {
+            x.push(0.0);
+        }
+        self.space.at_level(&x, level)
+    }
+
+    /// The nested initial design, level by level: the cheap level maps the
+    /// space, then each level above runs a quarter of the points below (at
+    /// least two), a maximin subset of the better half of them as that level
+    /// ranked them (feasible first, then by objective), starting from its best.
+    /// The truth thus calibrates the cheap level where the search will look,
+    /// not on the designs the cheap level has already ruled out.
+    fn run_initial_design<O>(&mut self, problem: &mut Problem<O>) -> Result<(), Error>
+    where
+        O: CostFunction<Param = Vec<f64>, Output = Evaluation>,
+    {
+        let raw = self.initial_design();
+        let first = self.records.len();
+        self.evaluate(problem, raw.iter().map(|v| self.at(v, 0)).collect())?;
+        // Per point of `previous` (indices into `raw`), its record at the level below.
+        let mut previous: Vec<(usize, usize)> = (0..raw.len()).map(|i| (i, first + i)).collect();
+        let mut spent = self.spent();
         for level in 1..self.space.levels() {
             let want = (previous.len() / 4).max(2).min(previous.len());
             let affordable = ((self.budget - spent) / self.space.cost(level)).floor().max(0.0) as usize;
-            let subset = maximin_subset(&raw, &previous, want.min(affordable));
+            let ranked = rank(&self.records, &previous);
+            let keep = if self.space.categorical() { previous.len().div_ceil(2).max(want) } else { ranked.len() };
+            let promising: Vec<usize> = ranked.iter().take(keep).copied().collect();
+            let subset = maximin_subset(&raw, &promising, want.min(affordable));
             spent += subset.len() as f64 * self.space.cost(level);
-            points.extend(subset.iter().map(|&i| encode(&raw[i], level)));
-            previous = subset;
+            let at = self.records.len();
+            self.evaluate(problem, subset.iter().map(|&i| self.at(&raw[i], level)).collect())?;
+            previous = subset.iter().enumerate().map(|(k, &i)| (i, at + k)).collect();
         }
-        points
+        Ok(())
     }
 
     fn evaluate<O>(&mut self, problem: &mut Problem<O>, points: Vec<Vec<f64>>) -> Result<(), Error>
@@ -313,6 +347,46 @@ impl BayesianOptimizer {
 }
 
 /// Whether surrogate input `s` has run, or is chosen to run, at `level`.
+/// The cheap level's initial design over a categorical variable, stratified
+/// by choice: a choice without continuous variables is one point (a
+/// deterministic simulation gains nothing from a second), the other choices
+/// share the rest in proportion to their active variables plus one (largest
+/// remainder), each a maximin Latin hypercube of its own active variables.
+/// Vectors are `[u…, choice]` with the inactive variables at the centre.
+fn per_choice_design(space: &Space, n: usize, rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
+    let m = space.choices.len();
+    let dims: Vec<Vec<usize>> = (0..m).map(|c| space.active_dims(Some(c))).collect();
+    let mut count: Vec<usize> = dims.iter().map(|d| usize::from(d.is_empty())).collect();
+    let weight: Vec<f64> = dims.iter().map(|d| if d.is_empty() { 0.0 } else { d.len() as f64 + 1.0 }).collect();
+    let total: f64 = weight.iter().sum();
+    let rest = n.saturating_sub(count.iter().sum());
+    if total > 0.0 {
+        let share: Vec<f64> = weight.iter().map(|w| rest as f64 * w / total).collect();
+        for c in 0..m {
+            count[c] += share[c].floor() as usize;
+        }
+        let mut order: Vec<usize> = (0..m).filter(|&c| weight[c] > 0.0).collect();
+        order.sort_by(|&a, &b| (share[b] - share[b].floor()).total_cmp(&(share[a] - share[a].floor())).then(a.cmp(&b)));
+        let short = n.saturating_sub(count.iter().sum());
+        for &c in order.iter().cycle().take(short) {
+            count[c] += 1;
+        }
+    }
+    let mut points = Vec::new();
+    for c in 0..m {
+        let lhs = if dims[c].is_empty() { vec![Vec::new(); count[c]] } else { maximin_latin_hypercube(count[c], dims[c].len(), 50, rng) };
+        for v in lhs {
+            let mut x = vec![super::space::INACTIVE; space.continuous];
+            for (k, &j) in dims[c].iter().enumerate() {
+                x[j] = v[k];
+            }
+            x.push((c as f64 + 0.5) / m as f64);
+            points.push(x);
+        }
+    }
+    points
+}
+
 fn evaluated(records: &[Record], chosen: &[(Vec<f64>, usize)], space: &Space, s: &[f64], level: usize) -> bool {
     records.iter().any(|r| space.decode(&r.x).level == level && same_point(&space.surrogate_input(&r.x), s))
         || chosen.iter().any(|c| c.1 == level && same_point(&space.surrogate_input(&c.0), s))
@@ -321,6 +395,29 @@ fn evaluated(records: &[Record], chosen: &[(Vec<f64>, usize)], space: &Space, s:
 /// Equal up to round-off.
 fn same_point(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9)
+}
+
+/// The points of `of` (pairs of an index into the initial design and its
+/// record) from best to worst: feasible before infeasible before failed, then
+/// by the objective (with several, by the sum of each normalised to [0, 1]
+/// over these records); ties keep the design's order.
+fn rank(records: &[Record], of: &[(usize, usize)]) -> Vec<usize> {
+    let evals: Vec<&Evaluation> = of.iter().map(|&(_, r)| &records[r].evaluation).collect();
+    let n_obj = evals.iter().find(|e| !e.failed).map_or(0, |e| e.objectives.len());
+    let range: Vec<(f64, f64)> = (0..n_obj)
+        .map(|j| {
+            let v = evals.iter().filter(|e| !e.failed).map(|e| e.objectives[j]);
+            (v.clone().fold(f64::INFINITY, f64::min), v.fold(f64::NEG_INFINITY, f64::max))
+        })
+        .collect();
+    let score = |e: &Evaluation| -> f64 { range.iter().enumerate().map(|(j, (lo, hi))| (e.objectives[j] - lo) / (hi - lo).max(f64::MIN_POSITIVE)).sum() };
+    let class = |e: &Evaluation| if e.failed { 2 } else if e.feasible() { 0 } else { 1 };
+    let mut order: Vec<usize> = (0..of.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (ea, eb) = (evals[a], evals[b]);
+        class(ea).cmp(&class(eb)).then_with(|| if ea.failed || eb.failed { std::cmp::Ordering::Equal } else { score(ea).total_cmp(&score(eb)) })
+    });
+    order.into_iter().map(|k| of[k].0).collect()
 }
 
 /// Greedy maximin subset of `from` (indices into `points`) of size `n`: the
@@ -401,19 +498,20 @@ where
     const NAME: &'static str = "Bayesian optimisation (GP, log-EI, ParEGO, Kriging believer)";
 
     fn init(&mut self, problem: &mut Problem<O>, state: BoxState) -> Result<(BoxState, Option<KV>), Error> {
-        // One bulk call: the whole initial design runs in parallel.
-        let points = self.initial_design();
-        self.evaluate(problem, points)?;
+        // One bulk call per level: each level's initial points run in parallel.
+        self.run_initial_design(problem)?;
         Ok(self.update(state))
     }
 
     fn next_iter(&mut self, problem: &mut Problem<O>, state: BoxState) -> Result<(BoxState, Option<KV>), Error> {
         let points = self.propose(self.batch);
-        if points.is_empty() {
-            // Nothing affordable is left: stop rather than loop.
-            self.budget = self.spent();
-        } else {
+        let nothing = points.is_empty();
+        if !nothing {
             self.evaluate(problem, points)?;
+        }
+        if nothing || self.last_batch {
+            // Nothing affordable is left after this batch: stop rather than loop.
+            self.budget = self.spent();
         }
         Ok(self.update(state))
     }

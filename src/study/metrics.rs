@@ -98,6 +98,12 @@ impl Metric {
         matches!(self, Metric::LifeDrops | Metric::LifeDropsCalibrated)
     }
 
+    /// Whether every drop gives a positive value (so a log scale is defined):
+    /// a drop always loads its bearing and the rotor always moves off centre.
+    pub fn is_positive(self) -> bool {
+        matches!(self, Metric::LifeDrops | Metric::LifeDropsCalibrated | Metric::PeakContactForceN | Metric::MaxDeflectionRatio | Metric::MaxVonMisesPa)
+    }
+
     /// Whether larger is better when nothing else is said.
     pub fn larger_is_better(self) -> bool {
         matches!(self, Metric::LifeDrops | Metric::LifeDropsCalibrated | Metric::MinWhirlFrequencyHz)

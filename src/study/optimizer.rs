@@ -29,7 +29,7 @@ use super::error::StudyError;
 use super::expand::{Assignment, from_search_point};
 use super::metrics::Metric;
 use super::runner::{Cancel, LoadedStudy, execute};
-use super::spec::{Goal, Limit, Sense};
+use super::spec::{Goal, Limit, Scale, Sense};
 use super::store::Store;
 use crate::optim::{Evaluation, Method, OptimizeError, Progress, Settings, Trace, optimize};
 
@@ -115,22 +115,28 @@ fn scale(m: Metric, v: f64) -> f64 {
     if m.is_life() { v.clamp(1e-300, LIFE_CAP_DROPS).log10() } else { v }
 }
 
-fn unscale(m: Metric, v: f64) -> f64 {
-    if m.is_life() { 10f64.powf(v) } else { v }
-}
-
 impl Transform {
-    /// Objective j in minimisation form.
+    /// Objective j in minimisation form. On the log scale a value ≤ 0 has no
+    /// image: the evaluation fails (non-finite), and the study's validation
+    /// allows `log` only for metrics that are positive.
     pub fn objective(&self, j: usize, value: f64) -> f64 {
         let g = self.goals[j];
-        let v = scale(g.metric, value);
+        let v = match g.scale {
+            Scale::Log if g.metric.is_life() => scale(g.metric, value),
+            Scale::Log => if value > 0.0 { value.log10() } else { f64::NAN },
+            Scale::Linear => value,
+        };
         if g.sense == Sense::Maximize { -v } else { v }
     }
 
     /// Back to the metric's units.
     pub fn metric_value(&self, j: usize, objective: f64) -> f64 {
         let g = self.goals[j];
-        unscale(g.metric, if g.sense == Sense::Maximize { -objective } else { objective })
+        let v = if g.sense == Sense::Maximize { -objective } else { objective };
+        match g.scale {
+            Scale::Log => 10f64.powf(v),
+            Scale::Linear => v,
+        }
     }
 
     /// The optimiser's view of an aggregated design.
@@ -473,4 +479,31 @@ pub fn optimize_study(
         reference,
         wall_time_s: started.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn transform(metric: Metric, sense: Sense, scale: Scale) -> Transform {
+        Transform { goals: vec![Goal { metric, sense, scale }], limits: Vec::new() }
+    }
+
+    #[test]
+    fn a_log_scaled_objective_is_the_decimal_log_of_the_metric_and_maps_back() {
+        let t = transform(Metric::PeakContactForceN, Sense::Minimize, Scale::Log);
+        assert!((t.objective(0, 2500.0) - 2500f64.log10()).abs() < 1e-12);
+        assert!((t.metric_value(0, t.objective(0, 2500.0)) - 2500.0).abs() < 1e-9);
+        // A tenfold ratio is one unit wherever it sits.
+        assert!((t.objective(0, 5e4) - t.objective(0, 5e3) - 1.0).abs() < 1e-12);
+        assert!(t.objective(0, 0.0).is_nan(), "no image: the evaluation fails rather than being clamped");
+        let max = transform(Metric::PeakContactForceN, Sense::Maximize, Scale::Log);
+        assert!((max.objective(0, 100.0) + 2.0).abs() < 1e-12 && (max.metric_value(0, -2.0) - 100.0).abs() < 1e-9);
+        let linear = transform(Metric::PeakContactForceN, Sense::Minimize, Scale::Linear);
+        assert_eq!((linear.objective(0, 2500.0), linear.metric_value(0, 2500.0)), (2500.0, 2500.0));
+        // Life stays log10 drops, capped.
+        let life = transform(Metric::LifeDrops, Sense::Maximize, Scale::Log);
+        assert_eq!(life.objective(0, 1e4), -4.0);
+        assert_eq!(life.objective(0, f64::INFINITY), -LIFE_CAP_DROPS.log10());
+    }
 }

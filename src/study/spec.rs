@@ -215,6 +215,21 @@ pub enum Sense {
 pub struct Objective {
     pub metric: String,
     pub sense: Sense,
+    /// How the optimiser's surrogate sees the metric (default: `log` for
+    /// fatigue life, `linear` otherwise). `log` suits a positive metric that
+    /// spans decades over the search space, such as the peak contact force
+    /// across damper types (2 kN on a soft cage, 50 kN on a stiff film).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<Scale>,
+}
+
+/// The scale of an objective in the optimiser's surrogate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Scale {
+    Linear,
+    /// log10 of the value: relative differences weigh alike at every level.
+    Log,
 }
 
 /// `metric ≤ max` and/or `metric ≥ min`.
@@ -231,6 +246,7 @@ pub struct Constraint {
 pub struct Goal {
     pub metric: Metric,
     pub sense: Sense,
+    pub scale: Scale,
 }
 
 /// A validated constraint.
@@ -282,7 +298,28 @@ impl StudySpec {
         self.objective
             .iter()
             .enumerate()
-            .map(|(i, o)| Ok(Goal { metric: metric(&format!("objective[{i}].metric"), &o.metric)?, sense: o.sense }))
+            .map(|(i, o)| {
+                let metric = metric(&format!("objective[{i}].metric"), &o.metric)?;
+                let scale = match o.scale {
+                    None if metric.is_life() => Scale::Log,
+                    None => Scale::Linear,
+                    Some(Scale::Linear) if metric.is_life() => {
+                        return Err(StudyError::invalid(
+                            format!("objective[{i}].scale"),
+                            format!("'{}' is searched on the log scale only (lives span decades and may be unbounded): remove `scale` or give \"log\"", o.metric),
+                        ));
+                    }
+                    Some(Scale::Log) if !metric.is_positive() => {
+                        let positive: Vec<&str> = Metric::ALL.iter().filter(|m| m.is_positive()).map(|m| m.column()).collect();
+                        return Err(StudyError::invalid(
+                            format!("objective[{i}].scale"),
+                            format!("\"log\" needs a metric that is always positive, and '{}' can be zero or negative; log is allowed for {}", o.metric, positive.join(", ")),
+                        ));
+                    }
+                    Some(s) => s,
+                };
+                Ok(Goal { metric, sense: o.sense, scale })
+            })
             .collect()
     }
 
