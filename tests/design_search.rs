@@ -128,6 +128,28 @@ fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_res
             other => panic!("choice {other:?}"),
         }
     }
+    // Each damper type's best truth design, beside the overall ranking.
+    let out = catcher().args(["study", "show", "damper-choice", "--json", "--db"]).arg(&db).output().unwrap();
+    let shown: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let per = &shown["best_per_choice"];
+    assert_eq!(per["path"], "bearing.support.type");
+    let per = per["choices"].as_array().unwrap();
+    assert_eq!(per.iter().map(|c| c["choice"].as_str().unwrap()).collect::<Vec<_>>(), ["fixed", "spring", "oring", "sfd"]);
+    let force = |d: &catcher::study::aggregate::DesignResult| d.metrics.get(catcher::study::metrics::Metric::PeakContactForceN).unwrap();
+    for c in per {
+        let name = c["choice"].as_str().unwrap();
+        let of_choice: Vec<_> = view.designs.iter().filter(|d| d.parameters.choice("bearing.support.type") == Some(name)).collect();
+        if of_choice.is_empty() {
+            assert!(c["design"].is_null(), "{name}: {c}");
+            continue;
+        }
+        let any_feasible = of_choice.iter().any(|d| d.feasible);
+        let best = of_choice.iter().filter(|d| d.feasible == any_feasible).map(|d| force(d)).fold(f64::INFINITY, f64::min);
+        let design = of_choice.iter().find(|d| d.design_index as u64 == c["design"]["design_index"].as_u64().unwrap()).expect("a design of that choice");
+        assert_eq!((force(design), design.feasible), (best, any_feasible), "{name}");
+    }
+    let out = catcher().args(["study", "show", "damper-choice", "--db"]).arg(&db).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("best per bearing.support.type:"));
     // The SQL column shows the level.
     let n: i64 = blocking(async {
         let store = Store::open_existing(&db).await.unwrap();

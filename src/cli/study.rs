@@ -113,6 +113,28 @@ pub(super) fn print_designs(l: &StudyView, top: usize) {
         row.push(if d.feasible { "yes".into() } else { format!("no: {}", d.violations.join("; ")) });
         println!("  {}", row.join("  "));
     }
+    print_best_per_choice(l, &shown);
+}
+
+/// Each choice's best design, for a study with a categorical variable.
+fn print_best_per_choice(l: &StudyView, shown: &[Metric]) {
+    let Some((path, best)) = l.best_per_choice() else { return };
+    println!("  best per {path}:");
+    let width = best.iter().map(|(c, _)| c.len()).max().unwrap_or(0);
+    for (c, d) in best {
+        match d {
+            Some(d) => {
+                let values: Vec<String> = shown.iter().map(|&m| format!("{} {}", m.column(), fmt(d.metrics.get(m)))).collect();
+                let verdict = if d.feasible { "feasible".to_string() } else { format!("infeasible: {}", d.violations.join("; ")) };
+                let level = d.parameters.fidelity().map(|f| format!(" ({f})")).unwrap_or_default();
+                println!("    {c:<width$}  design {:>4}{level}  {}  {verdict}", d.design_index, values.join("  "));
+            }
+            None if l.all_runs.iter().any(|r| r.design.choice(&path) == Some(c.as_str())) => {
+                println!("    {c:<width$}  only screened at a cheaper level (`--fidelity all` shows it)")
+            }
+            None => println!("    {c:<width$}  not evaluated"),
+        }
+    }
 }
 
 pub fn run(cmd: StudyCommand) -> anyhow::Result<()> {

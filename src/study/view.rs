@@ -102,12 +102,34 @@ impl StudyView {
     /// `catcher study show NAME --json`: run counts and the best `top` designs.
     pub fn show_json(&self, top: usize) -> Value {
         let l = &self.row;
-        json!({
+        let mut v = json!({
             "study": l.name, "created_at": l.created_at, "finished_at": l.finished_at,
             "code_version": l.code_version,
             "runs": {"done": l.done, "failed": l.failed, "pending": l.pending, "running": l.running},
             "designs": self.best_first().into_iter().take(top).collect::<Vec<_>>(),
-        })
+        });
+        if let Some((path, best)) = self.best_per_choice() {
+            let per: Vec<Value> = best.iter().map(|(c, d)| json!({"choice": c, "design": d})).collect();
+            v["best_per_choice"] = json!({"path": path, "choices": per});
+        }
+        v
+    }
+
+    /// With a categorical design variable, its path and each choice's best
+    /// design at the selected level (feasible first, then by the first
+    /// objective, as [`Self::best_first`]); `None` for a choice never
+    /// evaluated there. The designer's first question is which damper type,
+    /// and the overall ranking alone hides the runner-up types.
+    pub fn best_per_choice(&self) -> Option<(String, Vec<(String, Option<&DesignResult>)>)> {
+        let (_, var) = self.spec.categorical()?;
+        let ranked = self.best_first();
+        let best = var
+            .choices
+            .iter()
+            .flatten()
+            .map(|c| (c.clone(), ranked.iter().find(|d| d.parameters.choice(&var.path) == Some(c.as_str())).copied()))
+            .collect();
+        Some((var.path.clone(), best))
     }
 
     /// The metric on one axis: `given` by name, else the study's `k`-th
