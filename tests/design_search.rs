@@ -164,3 +164,40 @@ fn damper_choice_screens_cheaply_confirms_at_the_truth_stores_fidelities_and_res
     assert!(reused, "the stored evaluations are the prefix of the resumed run");
     assert!(again.all_runs.len() > view.all_runs.len());
 }
+
+/// Issue #19's damper study: the multi-fidelity search reaches the ball-drop
+/// grid's best region (within 10 % of its best peak force, or better) with at
+/// most a fifth of its ball drops, in most seeds, and the median seed finds a
+/// design at least as good as the grid's best. Measured: 4 of seeds 0–4 within
+/// 10 %, 8 of 0–9 (docs/validation.md, "Design search v2"); before the initial
+/// design confirmed the cheap level's leaders, 0 of 5.
+#[test]
+fn damper_choice_reaches_the_ball_grids_best_region_with_a_fifth_of_its_ball_drops() {
+    let dir = tempfile::tempdir().unwrap();
+    let best = |db: &Path, name: &str| {
+        let view = StudyView::load(db, name).unwrap();
+        let d = view.best_first().into_iter().find(|d| d.feasible).expect("a feasible design");
+        (view.designs.len(), d.metrics.get(catcher::study::metrics::Metric::PeakContactForceN).unwrap())
+    };
+    let grid_db = dir.path().join("grid.db");
+    let out = catcher().args(["study", "run", "studies/damper-choice-grid.toml", "--quiet", "--db"]).arg(&grid_db).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (grid_drops, grid_best) = best(&grid_db, "damper-choice-grid");
+    assert_eq!(grid_drops, 51);
+    let mut reached = Vec::new();
+    for seed in 0..5 {
+        let db = dir.path().join(format!("dc{seed}.db"));
+        let out = catcher().args(["study", "optimize", "studies/damper-choice.toml", "--quiet", "--seed", &seed.to_string(), "--db"]).arg(&db).arg("--out").arg(dir.path().join("out")).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let (ball_drops, found) = best(&db, "damper-choice");
+        assert!(ball_drops * 5 <= grid_drops, "seed {seed}: {ball_drops} ball drops for the grid's {grid_drops}");
+        reached.push((seed, found / grid_best - 1.0));
+    }
+    let within = reached.iter().filter(|(_, excess)| *excess <= 0.10).count();
+    assert!(within >= 3, "within 10 % of the grid's best ({grid_best:.0} N) in {within} of 5 seeds: {reached:?}");
+    // The median seed does at least as well as the grid (measured −12 %; +5 %
+    // without the leaders in the initial truth points, +46 % before).
+    let mut excess: Vec<f64> = reached.iter().map(|r| r.1).collect();
+    excess.sort_by(f64::total_cmp);
+    assert!(excess[2] <= 0.0, "median seed {:+.0} % from the grid's best: {reached:?}", 100.0 * excess[2]);
+}
