@@ -2,7 +2,8 @@
 //! surrogate of every objective and constraint, proposals that maximise the
 //! constrained log expected improvement, in batches for the cores.
 //!
-//! - Initial design: a maximin Latin hypercube of `initial` points.
+//! - Initial design: a maximin Latin hypercube of `initial` points (per
+//!   choice with a categorical variable).
 //! - A run ends after the batch in which the budget cannot pay for a point,
 //!   so a run with a smaller budget is a prefix of one with a larger.
 //! - One objective: EI of the GP of that objective.
@@ -296,10 +297,12 @@ impl BayesianOptimizer {
 
     /// The nested initial design, level by level: the cheap level maps the
     /// space, then each level above runs a quarter of the points below (at
-    /// least two), a maximin subset of the better half of them as that level
-    /// ranked them (feasible first, then by objective), starting from its best.
-    /// The truth thus calibrates the cheap level where the search will look,
-    /// not on the designs the cheap level has already ruled out.
+    /// least two): the best of them as that level ranked them (feasible
+    /// first, then by objective), then a maximin subset — of the better half
+    /// with a categorical variable (each choice has its own ρ, so a truth
+    /// point on a choice already ruled out calibrates only that choice), of
+    /// all of them otherwise (δ's trend is global). The truth thus calibrates
+    /// the cheap level where the search will look.
     fn run_initial_design<O>(&mut self, problem: &mut Problem<O>) -> Result<(), Error>
     where
         O: CostFunction<Param = Vec<f64>, Output = Evaluation>,
@@ -346,7 +349,6 @@ impl BayesianOptimizer {
     }
 }
 
-/// Whether surrogate input `s` has run, or is chosen to run, at `level`.
 /// The cheap level's initial design over a categorical variable, stratified
 /// by choice: a choice without continuous variables is one point (a
 /// deterministic simulation gains nothing from a second), the other choices
@@ -387,6 +389,7 @@ fn per_choice_design(space: &Space, n: usize, rng: &mut ChaCha8Rng) -> Vec<Vec<f
     points
 }
 
+/// Whether surrogate input `s` has run, or is chosen to run, at `level`.
 fn evaluated(records: &[Record], chosen: &[(Vec<f64>, usize)], space: &Space, s: &[f64], level: usize) -> bool {
     records.iter().any(|r| space.decode(&r.x).level == level && same_point(&space.surrogate_input(&r.x), s))
         || chosen.iter().any(|c| c.1 == level && same_point(&space.surrogate_input(&c.0), s))
