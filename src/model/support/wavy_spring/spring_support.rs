@@ -17,7 +17,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::contact::StribeckFriction;
-use crate::model::dense_rows::DenseRows;
+use crate::model::dense_rows::{DenseRows, axpy};
 use crate::model::support::{SupportLaw, SupportReaction};
 
 use super::geometry::WavySpringGeometry;
@@ -229,9 +229,7 @@ impl SupportLaw for WavySpring {
         let columns = self.mass_inverse.as_slice();
         let push_column = |dof: usize, force: f64, acc: &mut [f64]| {
             if force != 0.0 {
-                for (a, m) in acc.iter_mut().zip(&columns[dof * n..(dof + 1) * n]) {
-                    *a += force * m;
-                }
+                axpy(force, &columns[dof * n..(dof + 1) * n], acc);
             }
         };
         for c in &self.race_contacts {
