@@ -181,6 +181,7 @@ impl ImexArk {
             }
             let r = jac.rank();
             small.refactor(&coupling, h_try * GAMMA);
+            newton.invalidate();
             let mut singular = small.is_singular();
             let saturating = r > 0 && jac.saturates();
             if r > 0 {
@@ -315,22 +316,92 @@ impl ImexArk {
 /// friction law's saturation, eq. 25; the identity for linear terms), measured
 /// from the step's start (`offsets`: each term's coordinate there, when T was
 /// built earlier).
+/// Newton's method on a stage's implicit equation `z − hγ C φ(z) = p` in the
+/// r-dimensional space of the terms, where φ is each term's response (the
+/// friction law's saturation, eq. 25; the identity for linear terms), measured
+/// from the step's start (`offsets`: each term's coordinate there, when T was
+/// built earlier).
+///
+/// The linear terms (L) are eliminated exactly once per step: with
+/// `A = I − hγ C_LL`, `z_L = A⁻¹ (p_L + hγ C_LN φ(z_N))`, and Newton runs on the
+/// saturating terms (N, one per shaft contact) alone,
+/// `g(z_N) = z_N − hγ (C_NN φ(z_N) + C_NL z_L) − p_N = 0`, whose Jacobian is
+/// `I − M diag φ'` with `M = hγ (C_NN + hγ C_NL A⁻¹ C_LN)`. Newton is exact on linear equations, so its
+/// iterates are those of the full r-dimensional Newton; each costs an |N|×|N|
+/// solve instead of an r×r factorisation.
 #[derive(Debug, Default)]
 struct SaturationNewton {
-    scaled: nalgebra::DMatrix<f64>,
+    /// Saturating and linear terms.
+    sat: Vec<usize>,
+    lin: Vec<usize>,
+    /// A = I − hγ C_LL, factorised; `A⁻¹ C_LN` by columns (|L| per saturating term); M (|N|×|N|, by rows).
+    a_lu: SmallShift,
+    a_inv_c_ln: Vec<f64>,
+    m: Vec<f64>,
+    /// Whether the three above belong to this step's C and hγ.
+    prepared: bool,
+    scratch: nalgebra::DMatrix<f64>,
+    jacobian: nalgebra::DMatrix<f64>,
     lu: SmallShift,
+    y_l: Vec<f64>,
+    z_l: Vec<f64>,
     residual: Vec<f64>,
     response: Vec<(f64, f64)>,
-    /// The residual each row carries from rounding the responses, N.
+    /// The residual each saturating row carries from rounding the responses, N.
     rounding: Vec<f64>,
     /// Relative residual accepted: a hundredth of the step's tolerance.
     relative: f64,
+    /// Newton updates the last solve took.
+    updates: usize,
 }
 
 /// Newton iterations before a stage is given up (the step is then retried shorter).
 const NEWTON_ITERATIONS: usize = 12;
 
 impl SaturationNewton {
+    /// A new step (or a new T): the elimination is redone at the next solve that needs it.
+    fn invalidate(&mut self) {
+        self.prepared = false;
+    }
+
+    fn prepare(&mut self, jac: &LowRankJacobian, coupling: &nalgebra::DMatrix<f64>, h_gamma: f64) -> bool {
+        let r = coupling.nrows();
+        self.sat.clear();
+        self.lin.clear();
+        for k in 0..r {
+            if jac.is_saturating(k) { self.sat.push(k) } else { self.lin.push(k) }
+        }
+        let (nn, nl) = (self.sat.len(), self.lin.len());
+        self.scratch.resize_mut(nl, nl, 0.0);
+        for (i, &a) in self.lin.iter().enumerate() {
+            for (j, &b) in self.lin.iter().enumerate() {
+                self.scratch[(i, j)] = coupling[(a, b)];
+            }
+        }
+        self.a_lu.refactor(&self.scratch, h_gamma);
+        if self.a_lu.is_singular() && nl > 0 {
+            return false;
+        }
+        self.a_inv_c_ln.clear();
+        for &b in &self.sat {
+            let start = self.a_inv_c_ln.len();
+            self.a_inv_c_ln.extend(self.lin.iter().map(|&a| coupling[(a, b)]));
+            if !self.a_lu.solve_in_place(&mut self.a_inv_c_ln[start..]) && nl > 0 {
+                return false;
+            }
+        }
+        self.m.clear();
+        for &a in &self.sat {
+            for (j, &b) in self.sat.iter().enumerate() {
+                let through: f64 = self.lin.iter().enumerate().map(|(i, &l)| coupling[(a, l)] * self.a_inv_c_ln[j * nl + i]).sum();
+                self.m.push(h_gamma * (coupling[(a, b)] + h_gamma * through));
+            }
+        }
+        self.jacobian.resize_mut(nn, nn, 0.0);
+        self.prepared = true;
+        true
+    }
+
     /// Overwrites `z` (the linear solution on entry) with the root; false if
     /// it does not converge. Where every term is nearly linear over its step
     /// (|ε_f Δs| ≤ 0.03) the linear solution is kept: the stage is then the
@@ -340,34 +411,57 @@ impl SaturationNewton {
         if (0..r).all(|k| jac.nearly_linear(k, offsets[k], z[k])) {
             return true;
         }
-        self.scaled.resize_mut(r, r, 0.0);
-        self.residual.resize(r, 0.0);
+        if !self.prepared && !self.prepare(jac, coupling, h_gamma) {
+            return false;
+        }
+        let (nn, nl) = (self.sat.len(), self.lin.len());
+        // y_L = A⁻¹ p_L.
+        self.y_l.clear();
+        self.y_l.extend(self.lin.iter().map(|&a| p[a]));
+        if nl > 0 && !self.a_lu.solve_in_place(&mut self.y_l) {
+            return false;
+        }
         self.rounding.clear();
-        self.rounding.extend((0..r).map(|a| h_gamma * (0..r).map(|b| coupling[(a, b)].abs() * jac.response_rounding(b)).sum::<f64>()));
-        for _ in 0..NEWTON_ITERATIONS {
+        self.rounding.extend(self.sat.iter().map(|&a| h_gamma * (0..r).map(|b| coupling[(a, b)].abs() * jac.response_rounding(b)).sum::<f64>()));
+        self.residual.resize(nn, 0.0);
+        self.z_l.resize(nl, 0.0);
+        for iteration in 0..NEWTON_ITERATIONS {
+            self.updates = iteration;
             self.response.clear();
-            self.response.extend((0..r).map(|k| jac.response_from(k, offsets[k], z[k])));
-            let mut converged = true;
-            for a in 0..r {
-                let cphi: f64 = h_gamma * (0..r).map(|b| coupling[(a, b)] * self.response[b].0).sum::<f64>();
-                self.residual[a] = -(z[a] - cphi - p[a]);
-                converged &= self.residual[a].abs() <= self.relative * p[a].abs().max(z[a].abs()).max(cphi.abs()) + self.rounding[a];
-            }
-            if converged {
-                return true;
-            }
-            // J = I − hγ C diag(φ'): S's factorisation with C's columns scaled by φ'.
-            for a in 0..r {
-                for b in 0..r {
-                    self.scaled[(a, b)] = coupling[(a, b)] * self.response[b].1;
+            self.response.extend(self.sat.iter().map(|&k| jac.response_from(k, offsets[k], z[k])));
+            // z_L = y_L + hγ A⁻¹ C_LN φ_N.
+            self.z_l.copy_from_slice(&self.y_l);
+            for (j, &(phi, _)) in self.response.iter().enumerate() {
+                for (zl, c) in self.z_l.iter_mut().zip(&self.a_inv_c_ln[j * nl..(j + 1) * nl]) {
+                    *zl += h_gamma * c * phi;
                 }
             }
-            self.lu.refactor(&self.scaled, h_gamma);
+            let mut converged = true;
+            for (i, &a) in self.sat.iter().enumerate() {
+                let cphi = h_gamma
+                    * (self.sat.iter().zip(&self.response).map(|(&b, &(phi, _))| coupling[(a, b)] * phi).sum::<f64>()
+                        + self.lin.iter().zip(&self.z_l).map(|(&l, x)| coupling[(a, l)] * x).sum::<f64>());
+                self.residual[i] = -(z[a] - cphi - p[a]);
+                converged &= self.residual[i].abs() <= self.relative * p[a].abs().max(z[a].abs()).max(cphi.abs()) + self.rounding[i];
+            }
+            if converged {
+                for (&l, &x) in self.lin.iter().zip(&self.z_l) {
+                    z[l] = x;
+                }
+                return true;
+            }
+            // ∂g/∂z_N = I − M diag(φ').
+            for i in 0..nn {
+                for j in 0..nn {
+                    self.jacobian[(i, j)] = self.m[i * nn + j] * self.response[j].1;
+                }
+            }
+            self.lu.refactor(&self.jacobian, 1.0);
             if !self.lu.solve_in_place(&mut self.residual) {
                 return false;
             }
-            for (x, d) in z.iter_mut().zip(&self.residual) {
-                *x += d;
+            for (&a, d) in self.sat.iter().zip(&self.residual) {
+                z[a] += d;
             }
         }
         false
@@ -465,6 +559,45 @@ mod tests {
             }
             if p.abs() > 1e8 {
                 assert!((z[0] - linear).abs() > 10.0 * linear.abs(), "p = {p}: {} vs linear {linear}", z[0]);
+            }
+        }
+    }
+
+    /// Linear and saturating terms coupled to each other (two shaft contacts'
+    /// normal and friction terms): the root the Newton returns after
+    /// eliminating the linear terms satisfies every row of `z − hγ C φ(z) = p`,
+    /// the linear ones included, within a few updates (the reduced Jacobian is exact).
+    #[test]
+    fn newton_with_linear_terms_eliminated_satisfies_every_row() {
+        use crate::model::component::SlipSaturation;
+        use crate::model::contact::StribeckFriction;
+        let friction = StribeckFriction { mu_static: 0.35, mu_dynamic: 0.3, epsilon_f: 1e4, delta_f: 1.0 };
+        let mut jac = LowRankJacobian::new(4);
+        // Term k acts on state k and sees a mix of all four.
+        let mix = [[1.0, 0.3, -0.2, 0.1], [0.2, -1.0, 0.4, 0.0], [0.1, 0.5, 1.0, -0.3], [-0.4, 0.0, 0.2, 1.0]];
+        let laws = [None, Some(SlipSaturation::new(friction, 8e3, 3e-5)), None, Some(SlipSaturation::new(friction, 5e3, -1e-5))];
+        for (k, law) in laws.iter().enumerate() {
+            jac.add_u(k, -1.0);
+            for (i, &v) in mix[k].iter().enumerate() {
+                jac.add_v(i, v);
+            }
+            jac.end_saturating_term(*law);
+        }
+        let coupling = jac.coupling();
+        // hγ C of order one, and p from the tangent's range (|x| ≲ σ/ε_f ≈ 2e3) to far beyond it.
+        let h_gamma = 0.5;
+        for scale in [3e2, 1e4, 3e7] {
+            let p: Vec<f64> = [0.7, -1.1, 0.4, 0.9].iter().map(|v| v * scale).collect();
+            let mut z = p.clone();
+            assert!(SmallShift::new(&coupling, h_gamma).solve_in_place(&mut z));
+            let mut newton = SaturationNewton { relative: 1e-13, ..SaturationNewton::default() };
+            assert!(newton.solve(&jac, &coupling, h_gamma, &p, &[0.0; 4], &mut z), "scale {scale}");
+            // Newton's quadratic convergence: its Jacobian is exact.
+            assert!(newton.updates <= 4, "scale {scale}: {} updates", newton.updates);
+            for a in 0..4 {
+                let cphi: f64 = h_gamma * (0..4).map(|b| coupling[(a, b)] * jac.response(b, z[b]).0).sum::<f64>();
+                let residual = z[a] - cphi - p[a];
+                assert!(residual.abs() < 1e-9 * (p[a].abs() + cphi.abs() + z[a].abs()), "scale {scale}, row {a}: residual {residual:e}");
             }
         }
     }

@@ -108,6 +108,11 @@ impl LowRankJacobian {
         self.start_u.len() - 1
     }
 
+    /// Whether term k carries a saturating law.
+    pub fn is_saturating(&self, k: usize) -> bool {
+        matches!(self.saturation.get(k), Some(Some(_)))
+    }
+
     /// Whether any term saturates.
     pub fn saturates(&self) -> bool {
         self.saturation.iter().any(Option::is_some)
