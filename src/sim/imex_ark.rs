@@ -316,19 +316,14 @@ impl ImexArk {
 /// friction law's saturation, eq. 25; the identity for linear terms), measured
 /// from the step's start (`offsets`: each term's coordinate there, when T was
 /// built earlier).
-/// Newton's method on a stage's implicit equation `z − hγ C φ(z) = p` in the
-/// r-dimensional space of the terms, where φ is each term's response (the
-/// friction law's saturation, eq. 25; the identity for linear terms), measured
-/// from the step's start (`offsets`: each term's coordinate there, when T was
-/// built earlier).
 ///
 /// The linear terms (L) are eliminated exactly once per step: with
 /// `A = I − hγ C_LL`, `z_L = A⁻¹ (p_L + hγ C_LN φ(z_N))`, and Newton runs on the
 /// saturating terms (N, one per shaft contact) alone,
 /// `g(z_N) = z_N − hγ (C_NN φ(z_N) + C_NL z_L) − p_N = 0`, whose Jacobian is
-/// `I − M diag φ'` with `M = hγ (C_NN + hγ C_NL A⁻¹ C_LN)`. Newton is exact on linear equations, so its
-/// iterates are those of the full r-dimensional Newton; each costs an |N|×|N|
-/// solve instead of an r×r factorisation.
+/// `I − M diag φ'` with `M = hγ (C_NN + hγ C_NL A⁻¹ C_LN)`. Newton is exact on
+/// linear equations, so its iterates are those of the full r-dimensional
+/// Newton; each costs an |N|×|N| solve instead of an r×r factorisation.
 #[derive(Debug, Default)]
 struct SaturationNewton {
     /// Saturating and linear terms.
