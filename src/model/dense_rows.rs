@@ -42,9 +42,7 @@ impl DenseRows {
             unsafe { self.mul_into_avx(a, x, out) };
             return;
         }
-        for (o, row) in out.iter_mut().zip(self.value.chunks_exact(self.n_cols)) {
-            *o = a * dot4(row, x);
-        }
+        self.rows_into(a, x, out, dot4);
     }
 
     /// [`DenseRows::mul_into`] with the four lanes in one AVX register: the
@@ -52,9 +50,14 @@ impl DenseRows {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn mul_into_avx(&self, a: f64, x: &[f64], out: &mut [f64]) {
+        // SAFETY: AVX is enabled in this function.
+        self.rows_into(a, x, out, |row, x| unsafe { dot4_avx(row, x) });
+    }
+
+    #[inline(always)]
+    fn rows_into(&self, a: f64, x: &[f64], out: &mut [f64], dot: impl Fn(&[f64], &[f64]) -> f64) {
         for (o, row) in out.iter_mut().zip(self.value.chunks_exact(self.n_cols)) {
-            // SAFETY: AVX is enabled in this function.
-            *o = a * unsafe { dot4_avx(row, x) };
+            *o = a * dot(row, x);
         }
     }
 }
@@ -69,14 +72,17 @@ pub fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
         unsafe { axpy_avx(alpha, x, y) };
         return;
     }
-    for (b, a) in y.iter_mut().zip(x) {
-        *b += alpha * a;
-    }
+    axpy_body(alpha, x, y);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 unsafe fn axpy_avx(alpha: f64, x: &[f64], y: &mut [f64]) {
+    axpy_body(alpha, x, y);
+}
+
+#[inline(always)]
+fn axpy_body(alpha: f64, x: &[f64], y: &mut [f64]) {
     for (b, a) in y.iter_mut().zip(x) {
         *b += alpha * a;
     }

@@ -359,6 +359,8 @@ impl SaturationNewton {
         self.prepared = false;
     }
 
+    /// The step's elimination: the term partition, A's factors, `A⁻¹ C_LN`, M,
+    /// and each saturating row's rounding allowance; false if A is singular.
     fn prepare(&mut self, jac: &LowRankJacobian, coupling: &nalgebra::DMatrix<f64>, h_gamma: f64) -> bool {
         let r = coupling.nrows();
         self.sat.clear();
@@ -393,6 +395,8 @@ impl SaturationNewton {
             }
         }
         self.jacobian.resize_mut(nn, nn, 0.0);
+        self.rounding.clear();
+        self.rounding.extend(self.sat.iter().map(|&a| h_gamma * (0..r).map(|b| coupling[(a, b)].abs() * jac.response_rounding(b)).sum::<f64>()));
         self.prepared = true;
         true
     }
@@ -416,8 +420,6 @@ impl SaturationNewton {
         if nl > 0 && !self.a_lu.solve_in_place(&mut self.y_l) {
             return false;
         }
-        self.rounding.clear();
-        self.rounding.extend(self.sat.iter().map(|&a| h_gamma * (0..r).map(|b| coupling[(a, b)].abs() * jac.response_rounding(b)).sum::<f64>()));
         self.residual.resize(nn, 0.0);
         self.z_l.resize(nl, 0.0);
         for iteration in 0..NEWTON_ITERATIONS {
