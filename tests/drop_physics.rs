@@ -246,11 +246,12 @@ fn a_partial_drop_with_the_amb_still_acting_deflects_less() {
 
 /// At the text's ε_f = 1e4 (eq. 25, Fig. 8) the arctan's knee is at 1e-4 m/s
 /// and bends within an ARK436 stage. With the friction law solved for at each
-/// stage (Newton on the slips, T fresh every step) the whirling ring drop
-/// takes less than 2.5× the steps of ε_f = 100 and its whirl-phase force
-/// agrees with it within 0.5 % (the regularisation is converged). With the
-/// law's tangent alone it takes 3.8× the steps and fails (mutation tried;
-/// docs/validation.md, "Implicit friction saturation").
+/// stage (damped Newton on the slips, T fresh every step) the whirling ring
+/// drop takes less than 1.5× the steps of ε_f = 100 (1.19× measured) and its
+/// whirl-phase force agrees with it within 0.5 % (the regularisation is
+/// converged). Undamped Newton steps (1.69×: their two-cycles across the
+/// arctan's knee reject steps) and the law's tangent alone (3.8×) fail it
+/// (mutations tried; docs/validation.md, "Implicit friction saturation").
 #[test]
 fn the_texts_friction_regularisation_costs_little_more_than_the_shipped_one() {
     let run = |eps: &str, reuse: &str| {
@@ -265,7 +266,7 @@ fn the_texts_friction_regularisation_costs_little_more_than_the_shipped_one() {
     let (shipped, text) = (run("100", "3"), run("1e4", "1"));
     eprintln!("steps {} vs {}; whirl force {} vs {}", text.steps, shipped.steps, text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
     assert!(text.backward_whirl && shipped.backward_whirl);
-    assert!((text.steps as f64) < 2.5 * shipped.steps as f64, "{} steps at 1e4 against {} at 100", text.steps, shipped.steps);
+    assert!((text.steps as f64) < 1.5 * shipped.steps as f64, "{} steps at 1e4 against {} at 100", text.steps, shipped.steps);
     let (a, b) = (text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
     assert!((a / b - 1.0).abs() < 5e-3, "whirl force {a} vs {b}");
 }

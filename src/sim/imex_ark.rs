@@ -348,10 +348,24 @@ struct SaturationNewton {
     relative: f64,
     /// Newton updates the last solve took.
     updates: usize,
+    /// The saturating terms at the update's start, and its Newton direction.
+    start: Vec<f64>,
+    direction: Vec<f64>,
 }
 
-/// Newton iterations before a stage is given up (the step is then retried shorter).
+/// Newton updates before a stage is given up (the step is then retried shorter).
 const NEWTON_ITERATIONS: usize = 12;
+
+/// Sufficient decrease of ‖g‖² a damped update must reach, per unit of its damping.
+const ARMIJO: f64 = 1e-4;
+
+/// Full Newton steps a stage may take without decreasing ‖g‖ before its
+/// updates are damped: a single overshoot across the knee usually converges
+/// from the other side, and damping it costs more updates than it saves.
+const FREE_OVERSHOOTS: usize = 2;
+
+/// Smallest damping tried; an update damped this far is taken as it is.
+const MIN_DAMPING: f64 = 1.0 / 64.0;
 
 impl SaturationNewton {
     /// A new step (or a new T): the elimination is redone at the next solve that needs it.
@@ -405,6 +419,13 @@ impl SaturationNewton {
     /// it does not converge. Where every term is nearly linear over its step
     /// (|ε_f Δs| ≤ 0.03) the linear solution is kept: the stage is then the
     /// linear split's, whose friction increment errs by at most ε_f|Δs|/2 = 1.5 %.
+    ///
+    /// Each Newton update is damped by backtracking (Armijo on ‖g‖²; Dennis &
+    /// Schnabel, *Numerical Methods for Unconstrained Optimization*, 6.3) once
+    /// [`FREE_OVERSHOOTS`] full steps have failed to decrease ‖g‖: on the
+    /// arctan of eq. (25) a full Newton step from the saturated side can
+    /// overshoot across the knee to the other side and back, a two-cycle that
+    /// never converges (docs/validation.md, "The saturation Newton damped").
     fn solve(&mut self, jac: &LowRankJacobian, coupling: &nalgebra::DMatrix<f64>, h_gamma: f64, p: &[f64], offsets: &[f64], z: &mut [f64]) -> bool {
         let r = z.len();
         if (0..r).all(|k| jac.nearly_linear(k, offsets[k], z[k])) {
@@ -422,30 +443,18 @@ impl SaturationNewton {
         }
         self.residual.resize(nn, 0.0);
         self.z_l.resize(nl, 0.0);
-        for iteration in 0..NEWTON_ITERATIONS {
+        let (mut merit, mut converged) = self.residual_at(coupling, h_gamma, jac, p, offsets, z);
+        let mut overshoots_left = FREE_OVERSHOOTS;
+        for iteration in 0..=NEWTON_ITERATIONS {
             self.updates = iteration;
-            self.response.clear();
-            self.response.extend(self.sat.iter().map(|&k| jac.response_from(k, offsets[k], z[k])));
-            // z_L = y_L + hγ A⁻¹ C_LN φ_N.
-            self.z_l.copy_from_slice(&self.y_l);
-            for (j, &(phi, _)) in self.response.iter().enumerate() {
-                for (zl, c) in self.z_l.iter_mut().zip(&self.a_inv_c_ln[j * nl..(j + 1) * nl]) {
-                    *zl += h_gamma * c * phi;
-                }
-            }
-            let mut converged = true;
-            for (i, &a) in self.sat.iter().enumerate() {
-                let cphi = h_gamma
-                    * (self.sat.iter().zip(&self.response).map(|(&b, &(phi, _))| coupling[(a, b)] * phi).sum::<f64>()
-                        + self.lin.iter().zip(&self.z_l).map(|(&l, x)| coupling[(a, l)] * x).sum::<f64>());
-                self.residual[i] = -(z[a] - cphi - p[a]);
-                converged &= self.residual[i].abs() <= self.relative * p[a].abs().max(z[a].abs()).max(cphi.abs()) + self.rounding[i];
-            }
             if converged {
                 for (&l, &x) in self.lin.iter().zip(&self.z_l) {
                     z[l] = x;
                 }
                 return true;
+            }
+            if iteration == NEWTON_ITERATIONS {
+                break;
             }
             // ∂g/∂z_N = I − M diag(φ').
             for i in 0..nn {
@@ -457,11 +466,55 @@ impl SaturationNewton {
             if !self.lu.solve_in_place(&mut self.residual) {
                 return false;
             }
-            for (&a, d) in self.sat.iter().zip(&self.residual) {
-                z[a] += d;
+            self.start.clear();
+            self.start.extend(self.sat.iter().map(|&a| z[a]));
+            self.direction.clone_from(&self.residual);
+            let mut lambda = 1.0;
+            loop {
+                for ((&a, z0), d) in self.sat.iter().zip(&self.start).zip(&self.direction) {
+                    z[a] = z0 + lambda * d;
+                }
+                let (trial, trial_converged) = self.residual_at(coupling, h_gamma, jac, p, offsets, z);
+                let sufficient = trial <= (1.0 - ARMIJO * lambda) * merit;
+                let free = lambda == 1.0 && overshoots_left > 0;
+                if free && !sufficient {
+                    overshoots_left -= 1;
+                }
+                if sufficient || free || trial_converged || lambda <= MIN_DAMPING {
+                    (merit, converged) = (trial, trial_converged);
+                    break;
+                }
+                lambda *= 0.5;
             }
         }
         false
+    }
+
+    /// The saturating rows' residual −g(z_N) into `residual` (with φ and φ' in
+    /// `response`, z_L in `z_l`), its squared norm, and whether every row is
+    /// satisfied within the relative accuracy and its rounding.
+    fn residual_at(&mut self, coupling: &nalgebra::DMatrix<f64>, h_gamma: f64, jac: &LowRankJacobian, p: &[f64], offsets: &[f64], z: &[f64]) -> (f64, bool) {
+        let nl = self.lin.len();
+        self.response.clear();
+        self.response.extend(self.sat.iter().map(|&k| jac.response_from(k, offsets[k], z[k])));
+        // z_L = y_L + hγ A⁻¹ C_LN φ_N.
+        self.z_l.copy_from_slice(&self.y_l);
+        for (j, &(phi, _)) in self.response.iter().enumerate() {
+            for (zl, c) in self.z_l.iter_mut().zip(&self.a_inv_c_ln[j * nl..(j + 1) * nl]) {
+                *zl += h_gamma * c * phi;
+            }
+        }
+        let mut converged = true;
+        let mut merit = 0.0;
+        for (i, &a) in self.sat.iter().enumerate() {
+            let cphi = h_gamma
+                * (self.sat.iter().zip(&self.response).map(|(&b, &(phi, _))| coupling[(a, b)] * phi).sum::<f64>()
+                    + self.lin.iter().zip(&self.z_l).map(|(&l, x)| coupling[(a, l)] * x).sum::<f64>());
+            self.residual[i] = -(z[a] - cphi - p[a]);
+            merit += self.residual[i] * self.residual[i];
+            converged &= self.residual[i].abs() <= self.relative * p[a].abs().max(z[a].abs()).max(cphi.abs()) + self.rounding[i];
+        }
+        (merit, converged)
     }
 }
 
@@ -557,6 +610,35 @@ mod tests {
             if p.abs() > 1e8 {
                 assert!((z[0] - linear).abs() > 10.0 * linear.abs(), "p = {p}: {} vs linear {linear}", z[0]);
             }
+        }
+    }
+
+    /// A stage whose root sits on the arctan's knee while T was built on its
+    /// saturated side, as when the shaft's slip reverses through stick: the
+    /// linear guess lands on the far side, and undamped Newton steps jump
+    /// across the knee and back for ever (a two-cycle, seen in drops at
+    /// ε_f = 1e4). The damped updates reach the root, known by construction.
+    #[test]
+    fn damped_newton_reaches_a_root_on_the_knee_from_the_saturated_side() {
+        use crate::model::component::SlipSaturation;
+        use crate::model::contact::StribeckFriction;
+        let (normal, slip) = (1e4, 3e-4);
+        let law = SlipSaturation::new(StribeckFriction { mu_static: 0.35, mu_dynamic: 0.35, epsilon_f: 1e4, delta_f: 0.0 }, normal, slip);
+        let mut jac = LowRankJacobian::new(2);
+        jac.add_u(1, -1.0);
+        jac.add_v(1, 1.0);
+        jac.end_saturating_term(Some(law));
+        let coupling = jac.coupling();
+        for h_gamma in [2.0, 5.33, 20.0] {
+            // The root: the slip brought to zero, x = σ Δs = −σ s.
+            let root = -law.slope() * slip;
+            let p = root - h_gamma * coupling[(0, 0)] * jac.response(0, root).0;
+            let mut z = vec![p];
+            assert!(SmallShift::new(&coupling, h_gamma).solve_in_place(&mut z));
+            assert!(z[0] < 2.0 * root, "the linear guess {} should lie beyond the knee at {root}", z[0]);
+            let mut newton = SaturationNewton { relative: 1e-12, ..SaturationNewton::default() };
+            assert!(newton.solve(&jac, &coupling, h_gamma, &[p], &[0.0], &mut z), "hγ = {h_gamma}: no convergence");
+            assert!((z[0] - root).abs() <= 1e-9 * root.abs(), "hγ = {h_gamma}: {} against the root {root}", z[0]);
         }
     }
 
