@@ -252,6 +252,7 @@ fn a_partial_drop_with_the_amb_still_acting_deflects_less() {
 /// converged). Undamped Newton steps (1.69×: their two-cycles across the
 /// arctan's knee reject steps) and the law's tangent alone (3.8×) fail it
 /// (mutations tried; docs/validation.md, "Implicit friction saturation").
+/// With the default T reuse the steps are within 15 % of those with T fresh.
 #[test]
 fn the_texts_friction_regularisation_costs_little_more_than_the_shipped_one() {
     let run = |eps: &str, reuse: &str| {
@@ -263,8 +264,11 @@ fn the_texts_friction_regularisation_costs_little_more_than_the_shipped_one() {
         assert_eq!(r.summary.status, DropStatus::Completed);
         r.summary
     };
-    let (shipped, text) = (run("100", "3"), run("1e4", "1"));
-    eprintln!("steps {} vs {}; whirl force {} vs {}", text.steps, shipped.steps, text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
+    let (shipped, text, text_default) = (run("100", "3"), run("1e4", "1"), run("1e4", "3"));
+    eprintln!("steps {} ({} with T reused) vs {}; whirl force {} vs {}", text.steps, text_default.steps, shipped.steps, text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
+    // With T reused (the default) it is refreshed after any step whose Newton ran,
+    // so the text's ε_f needs no setting of its own (+25 % steps without the refresh).
+    assert!((text_default.steps as f64) < 1.15 * text.steps as f64, "{} steps with T reused against {} with T fresh", text_default.steps, text.steps);
     assert!(text.backward_whirl && shipped.backward_whirl);
     assert!((text.steps as f64) < 1.5 * shipped.steps as f64, "{} steps at 1e4 against {} at 100", text.steps, shipped.steps);
     let (a, b) = (text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);

@@ -299,12 +299,13 @@ impl ImexArk {
                 jacobian_fresh = false;
             } else if saturating && jacobian_fresh {
                 // A frozen T serves on only while each friction law is nearly
-                // its tangent between where T was built and the next step's start.
+                // its tangent: at every stage of the step (else the Newton
+                // ran) and between where T was built and the next step's start.
                 for ((o, a), b) in err_vec.iter_mut().zip(&y).zip(&y_built) {
                     *o = a - b;
                 }
                 jac.project(&err_vec, &mut offsets);
-                jacobian_fresh = (0..r).all(|k| jac.nearly_linear(k, offsets[k], 0.0));
+                jacobian_fresh = !newton.ran_this_step() && (0..r).all(|k| jac.nearly_linear(k, offsets[k], 0.0));
             }
         }
         Ok(stats)
@@ -371,6 +372,11 @@ impl SaturationNewton {
     /// A new step (or a new T): the elimination is redone at the next solve that needs it.
     fn invalidate(&mut self) {
         self.prepared = false;
+    }
+
+    /// Whether a stage of this step needed the Newton (a friction law bent).
+    fn ran_this_step(&self) -> bool {
+        self.prepared
     }
 
     /// The step's elimination: the term partition, A's factors, `A⁻¹ C_LN`, M,
