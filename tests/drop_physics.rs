@@ -247,7 +247,7 @@ fn a_partial_drop_with_the_amb_still_acting_deflects_less() {
 /// At the text's ε_f = 1e4 (eq. 25, Fig. 8) the arctan's knee is at 1e-4 m/s
 /// and bends within an ARK436 stage. With the friction law solved for at each
 /// stage (damped Newton on the slips, T fresh every step) the whirling ring
-/// drop takes less than 1.5× the steps of ε_f = 100 (1.19× measured) and its
+/// drop takes less than 1.5× the steps of ε_f = 100 (1.42× measured) and its
 /// whirl-phase force agrees with it within 0.5 % (the regularisation is
 /// converged). Undamped Newton steps (1.69×: their two-cycles across the
 /// arctan's knee reject steps) and the law's tangent alone (3.8×) fail it

@@ -374,7 +374,8 @@ impl SaturationNewton {
         self.prepared = false;
     }
 
-    /// Whether a stage of this step needed the Newton (a friction law bent).
+    /// Whether a stage of this step needed the Newton (a friction law bent):
+    /// only then is the step's elimination prepared.
     fn ran_this_step(&self) -> bool {
         self.prepared
     }
