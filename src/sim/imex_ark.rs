@@ -332,7 +332,7 @@ fn build_t<S: OdeSystem>(
 ) -> usize {
     jac.clear();
     sys.coupling_stiff_jacobian(t, y, jac);
-    *coupling = jac.coupling();
+    jac.coupling_into(coupling);
     let r = jac.rank();
     coupling_rows.clear();
     for a in 0..r {

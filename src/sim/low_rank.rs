@@ -39,6 +39,8 @@ pub struct LowRankJacobian {
     shared: Vec<(usize, Vec<f64>)>,
     gram: DMatrix<f64>,
     scratch: Vec<f64>,
+    /// Buffers of [`LowRankJacobian::coupling_into`].
+    coupling_work: Vec<f64>,
     shared_dots: Vec<f64>,
     shared_coefs: Vec<f64>,
     /// Each term's saturating law, if it has one (a friction force; see
@@ -300,56 +302,76 @@ impl LowRankJacobian {
         self.expand_add(&c, out);
     }
 
-    /// The r×r coupling `VᵀU` of the terms with one another: sparse parts met
-    /// through a scattered copy of each u_b, shared parts through the Gram
-    /// matrix, and the cross terms through each term's dots with the shared columns.
+    /// The r×r coupling `VᵀU` of the terms with one another.
     pub fn coupling(&mut self) -> DMatrix<f64> {
+        let mut c = DMatrix::zeros(0, 0);
+        self.coupling_into(&mut c);
+        c
+    }
+
+    /// [`LowRankJacobian::coupling`] into `c`, reusing its storage. With each
+    /// column split into its sparse part and its shared part (coefficients
+    /// α over the shared columns s_g for v, β for u),
+    /// `v_a·u_b = v̂_a·û_b + (v̂_a·s)·β_b + α_a·(s·û_b + G β_b)`, G the Gram
+    /// matrix: the sparse parts met through a scattered copy of each û_b, the
+    /// rest as dense products of length g, formed once per term.
+    pub fn coupling_into(&mut self, c: &mut DMatrix<f64>) {
         let (r, g) = (self.rank(), self.shared.len());
-        let mut c = DMatrix::<f64>::zeros(r, r);
-        let mut scratch = std::mem::take(&mut self.scratch);
-        scratch.resize(self.n, 0.0);
-        // vs[k·g + h] = (sparse v_k)·s_h, us[k·g + h] = (sparse u_k)·s_h.
-        let (mut vs, mut us) = (vec![0.0; r * g], vec![0.0; r * g]);
+        c.resize_mut(r, r, 0.0);
+        let mut work = std::mem::take(&mut self.coupling_work);
+        work.clear();
+        work.resize(4 * r * g, 0.0);
+        // Per term, g values each: α_a, v̂_a·s, β_b, s·û_b + G β_b.
+        let (alpha, rest) = work.split_at_mut(r * g);
+        let (v_dots, rest) = rest.split_at_mut(r * g);
+        let (beta, u_dots) = rest.split_at_mut(r * g);
         let (lo, hi) = self.shared_span();
         let at = |h: usize, i: usize| {
             let (start, values) = &self.shared[h];
             if i >= *start && i < start + values.len() { values[i - start] } else { 0.0 }
         };
         for k in 0..r {
+            let row = k * g..(k + 1) * g;
+            for &(h, a) in self.v_shared(k) {
+                alpha[k * g + h] += a;
+            }
+            for &(h, b) in self.u_shared(k) {
+                beta[k * g + h] += b;
+            }
             for &(i, v) in self.v_col(k).iter().filter(|(i, _)| (lo..hi).contains(i)) {
-                for h in 0..g {
-                    vs[k * g + h] += v * at(h, i);
+                for (h, d) in v_dots[row.clone()].iter_mut().enumerate() {
+                    *d += v * at(h, i);
                 }
             }
             for &(i, u) in self.u_col(k).iter().filter(|(i, _)| (lo..hi).contains(i)) {
-                for h in 0..g {
-                    us[k * g + h] += u * at(h, i);
+                for (h, d) in u_dots[row.clone()].iter_mut().enumerate() {
+                    *d += u * at(h, i);
+                }
+            }
+            for &(h, b) in self.u_shared(k) {
+                for (gv, d) in u_dots[row.clone()].iter_mut().enumerate() {
+                    *d += self.gram[(gv, h)] * b;
                 }
             }
         }
+        let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.resize(self.n, 0.0);
         for b in 0..r {
             for &(i, u) in self.u_col(b) {
                 scratch[i] += u;
             }
+            let (beta_b, u_dots_b) = (&beta[b * g..(b + 1) * g], &u_dots[b * g..(b + 1) * g]);
             for a in 0..r {
-                let mut sum: f64 = self.v_col(a).iter().map(|&(i, v)| v * scratch[i]).sum();
-                for &(gv, alpha) in self.v_shared(a) {
-                    sum += alpha * us[b * g + gv];
-                    for &(hu, beta) in self.u_shared(b) {
-                        sum += alpha * beta * self.gram[(gv, hu)];
-                    }
-                }
-                for &(hu, beta) in self.u_shared(b) {
-                    sum += beta * vs[a * g + hu];
-                }
-                c[(a, b)] = sum;
+                let sparse: f64 = self.v_col(a).iter().map(|&(i, v)| v * scratch[i]).sum();
+                c[(a, b)] = sparse + dot(&v_dots[a * g..(a + 1) * g], beta_b) + dot(&alpha[a * g..(a + 1) * g], u_dots_b);
             }
             for &(i, _) in self.u_col(b) {
                 scratch[i] = 0.0;
             }
         }
         self.scratch = scratch;
-        c
+        self.coupling_work = work;
     }
 
     /// Factorises `W = I − hγ T` for the step at hand.
