@@ -177,10 +177,11 @@ impl SlipSaturation {
             return None;
         }
         let target = force / n;
-        // Bracketed Newton on μ(s) = target over the rising branch |ε_f s| ≤ 1e3.
+        // Bracketed Newton on μ(s) = target over the rising branch |ε_f s| ≤ 1e3,
+        // from the arctan's inverse (two passes on the Stribeck factor).
         let bound = 1e3 / self.friction.epsilon_f;
         let (mut lo, mut hi) = (-bound, bound);
-        let mut s = self.slip.clamp(lo, hi);
+        let mut s = self.friction.stick_slip_estimate(target, 2).clamp(lo, hi);
         for _ in 0..100 {
             let (mu, slope) = self.friction.coefficient_and_slope(s);
             let r = mu - target;

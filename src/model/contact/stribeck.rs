@@ -24,6 +24,27 @@ impl StribeckFriction {
             * ((self.mu_static - self.mu_dynamic) / (1.0 + self.delta_f * v.abs()) + self.mu_dynamic)
     }
 
+    /// The Stribeck factor `g(v) = (μ_s − μ_d)/(1 + δ_f|v|) + μ_d` of eq. (25),
+    /// which the arctan multiplies.
+    pub fn stribeck_factor(&self, v: f64) -> f64 {
+        (self.mu_static - self.mu_dynamic) / (1.0 + self.delta_f * v.abs()) + self.mu_dynamic
+    }
+
+    /// The slip at which the law gives `mu` on its rising branch near zero
+    /// slip, by the arctan's exact inverse with g at the slip before:
+    /// `v = tan(π μ / (2 g(v))) / ε_f`. g changes slowly with v (δ_f |Δv| ≪ 1
+    /// on the stick branch), so each pass shrinks the error by a factor
+    /// |μ_s − μ_d| δ_f |dv/dg|: 1e-4 to 6e-3 at ε_f = 1e4 (the more, the
+    /// nearer |μ| comes to g); a Newton step polishes it.
+    /// Needs |μ| < min(μ_s, μ_d).
+    pub fn stick_slip_estimate(&self, mu: f64, passes: usize) -> f64 {
+        let mut v = 0.0;
+        for _ in 0..passes {
+            v = (std::f64::consts::FRAC_PI_2 * mu / self.stribeck_factor(v)).tan() / self.epsilon_f;
+        }
+        v
+    }
+
     /// [`StribeckFriction::coefficient`] and [`StribeckFriction::slope`] at `v`
     /// with one arctan.
     pub fn coefficient_and_slope(&self, v: f64) -> (f64, f64) {
@@ -48,6 +69,23 @@ impl StribeckFriction {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The arctan's inverse with the Stribeck factor updated: each pass comes
+    /// at least 100× closer, on both sides of zero and with μ_s
+    /// below μ_d; without g's update (μ_s in place of g) it would stay off by
+    /// g's change over the slip.
+    #[test]
+    fn the_stick_slip_estimate_inverts_the_law_near_zero_slip() {
+        for (mu_s, mu_d) in [(0.45, 0.35), (0.15, 0.3)] {
+            let f = StribeckFriction { mu_static: mu_s, mu_dynamic: mu_d, epsilon_f: 1e4, delta_f: 1.0 };
+            for share in [-0.9, -0.3, 0.05, 0.6, 0.9] {
+                let mu = share * mu_s.min(mu_d);
+                let off = |passes: usize| (f.coefficient(f.stick_slip_estimate(mu, passes)) - mu).abs() / mu.abs();
+                let (one, two, three) = (off(1), off(2), off(3));
+                assert!(one < 1e-2 && two < (1e-2 * one).max(1e-15) && three < (1e-2 * two).max(1e-15), "{share}: off by {one:e}, {two:e}, {three:e}");
+            }
+        }
+    }
 
     #[test]
     fn odd_and_tends_to_dynamic_coefficient() {
