@@ -122,7 +122,7 @@ impl ImexArk {
         let mut y_built = y0.to_vec();
         let mut offsets: Vec<f64> = Vec::new();
         let (mut c, mut p, mut w) = (Vec::new(), Vec::new(), Vec::new());
-        let (mut settle_offsets, mut settle_rates) = (Vec::new(), Vec::new());
+        let mut settle_rates = Vec::new();
         let mut small = SmallShift::default();
         let mut settler = SlipSettler::default();
         // Whether the step starts with every friction term settled: its stages
@@ -138,7 +138,7 @@ impl ImexArk {
                 // A T built here (a contact opened or closed, or it aged) may hold
                 // terms the last settling did not see: their stages get the Newton.
                 settled_at_start = false;
-                fit_to_terms(r, [&mut q, &mut z, &mut zphi], [&mut c, &mut p, &mut w, &mut offsets, &mut settle_offsets, &mut settle_rates]);
+                fit_to_terms(r, [&mut q, &mut z, &mut zphi], [&mut c, &mut p, &mut w, &mut offsets, &mut settle_rates]);
             }
             let r = jac.rank();
             small.refactor(&coupling, h_try * gamma);
@@ -240,10 +240,9 @@ impl ImexArk {
             if self.settle_stuck_slips && saturating && any_stuck(&jac, &coupling, h_try) {
                 let r = build_t(sys, t + h_try, &y_new, &mut jac, &mut coupling, &mut coupling_rows, &mut y_built);
                 built_at_end = true;
-                fit_to_terms(r, [&mut q, &mut z, &mut zphi], [&mut c, &mut p, &mut w, &mut offsets, &mut settle_offsets, &mut settle_rates]);
-                settle_offsets.fill(0.0);
+                fit_to_terms(r, [&mut q, &mut z, &mut zphi], [&mut c, &mut p, &mut w, &mut offsets, &mut settle_rates]);
                 jac.project(&f_new, &mut settle_rates);
-                let settled = settler.settle(&jac, &coupling, h_try, &settle_offsets, &settle_rates);
+                let settled = settler.settle(&jac, &coupling, h_try, &settle_rates);
                 if settled > 0 {
                     // A move within a tenth of the step's tolerance is not worth
                     // the right-hand side it costs.
@@ -343,7 +342,7 @@ fn build_t<S: OdeSystem>(
 }
 
 /// The buffers of a new T's r terms: each stage's and the step's, all zero.
-fn fit_to_terms(r: usize, per_stage: [&mut Vec<Vec<f64>>; 3], per_step: [&mut Vec<f64>; 6]) {
+fn fit_to_terms(r: usize, per_stage: [&mut Vec<Vec<f64>>; 3], per_step: [&mut Vec<f64>; 5]) {
     for v in per_stage.into_iter().flat_map(|s| s.iter_mut()).chain(per_step) {
         v.clear();
         v.resize(r, 0.0);

@@ -71,13 +71,12 @@ impl SlipSettler {
         &self.coef
     }
 
-    /// The impulses that settle the stuck terms of `jac` (coupling `coupling`,
-    /// coordinates `offsets` at y relative to where T was built, `q = V f(y)`)
-    /// after a step of length `h`; returns how many terms it settles (0: none),
+    /// The impulses that settle the stuck terms of `jac` (built at y, coupling
+    /// `coupling`, `q = V f(y)`) after a step of length `h`; returns how many terms it settles (0: none),
     /// and [`SlipSettler::impulses`] holds them.
     /// A term whose asked-for force lies beyond its stick branch is sliding: it
     /// is left out, and the rest are settled without it.
-    pub fn settle(&mut self, jac: &LowRankJacobian, coupling: &DMatrix<f64>, h: f64, offsets: &[f64], q: &[f64]) -> usize {
+    pub fn settle(&mut self, jac: &LowRankJacobian, coupling: &DMatrix<f64>, h: f64, q: &[f64]) -> usize {
         let r = jac.rank();
         self.stuck.clear();
         self.stuck.extend((0..r).filter(|&k| is_stuck(jac, coupling, h, k)));
@@ -96,16 +95,15 @@ impl SlipSettler {
             if !self.lu.solve_in_place(&mut self.rhs) {
                 return 0;
             }
-            // x from each law's inverse, measured from the current coordinate.
+            // x from each law's inverse, measured from where T was built (here).
             for i in 0..m {
                 let a = self.stuck[i];
                 let law = jac.law(a).expect("stuck terms saturate");
-                let o = offsets[a];
-                let now = law.normal_force() * law.coefficient() + law.increment(o).0;
+                let now = law.normal_force() * law.coefficient();
                 // On the stick branch, and stiff there (its rate at the settled slip).
                 let settled = law.coordinate_for_force(now + self.rhs[i], STICK_REACH).filter(|&x| -coupling[(a, a)] * (law.relinearised(x).slope() / law.slope()) * h > STUCK_STIFFNESS);
                 match settled {
-                    Some(x) => self.rhs[i] = x - o,
+                    Some(x) => self.rhs[i] = x,
                     None => {
                         self.stuck.remove(i);
                         continue 'terms;
@@ -156,7 +154,7 @@ mod tests {
         let mut q = [0.0];
         jac.project(&f, &mut q);
         let mut settler = SlipSettler::default();
-        let settled = settler.settle(&jac, &coupling, h, &[0.0], &q) > 0;
+        let settled = settler.settle(&jac, &coupling, h, &q) > 0;
         if settled {
             jac.expand_add(settler.impulses(), y);
         }

@@ -19,9 +19,7 @@ pub struct StribeckFriction {
 impl StribeckFriction {
     /// Signed friction coefficient at slip velocity `v` (m/s).
     pub fn coefficient(&self, v: f64) -> f64 {
-        std::f64::consts::FRAC_2_PI
-            * (self.epsilon_f * v).atan()
-            * ((self.mu_static - self.mu_dynamic) / (1.0 + self.delta_f * v.abs()) + self.mu_dynamic)
+        std::f64::consts::FRAC_2_PI * (self.epsilon_f * v).atan() * self.stribeck_factor(v)
     }
 
     /// The Stribeck factor `g(v) = (μ_s − μ_d)/(1 + δ_f|v|) + μ_d` of eq. (25),
