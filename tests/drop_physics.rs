@@ -251,27 +251,68 @@ fn a_partial_drop_with_the_amb_still_acting_deflects_less() {
 /// ε_f = 100 over the whirling ring drop's first 0.1 s, with the stage Newton
 /// and T fresh after it). Settled at each step's end (`sim::slip_settle`, the
 /// default) it takes no more steps than ε_f = 100 (8,754 against 8,896
-/// measured), and its whirl-phase force agrees with ε_f = 100's within 0.5 %
-/// (the regularisation is converged). The run without settling is the
-/// mutation, kept in the test.
+/// measured), and on the stick manifold (the default, `sim::stick_projection`)
+/// fewer still (7,319); its whirl-phase force agrees with ε_f = 100's within
+/// 0.5 % (the regularisation is converged). The runs without settling and
+/// off the manifold are the mutations, kept in the test.
 #[test]
 fn the_texts_friction_regularisation_costs_no_more_than_the_shipped_one() {
-    let run = |eps: &str, settle: &str| {
+    let run = |eps: &str, settle: &str, manifold: &str| {
         let c = case(
             "ring-fixed-mu035",
-            &["drop.duration_s=0.1", &format!("bearing.0.friction.epsilon_f_s_per_m={eps}"), &format!("bearing.1.friction.epsilon_f_s_per_m={eps}"), &format!("solver.settle_stuck_slips={settle}")],
+            &[
+                "drop.duration_s=0.1",
+                &format!("bearing.0.friction.epsilon_f_s_per_m={eps}"),
+                &format!("bearing.1.friction.epsilon_f_s_per_m={eps}"),
+                &format!("solver.settle_stuck_slips={settle}"),
+                &format!("solver.stick_manifold={manifold}"),
+            ],
         );
         let r = simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
         assert_eq!(r.summary.status, DropStatus::Completed);
         r.summary
     };
-    let (shipped, text, plain) = (run("100", "true"), run("1e4", "true"), run("1e4", "false"));
-    eprintln!("steps {} at 1e4 settled, {} plain, {} at 100; whirl force {} vs {}", text.steps, plain.steps, shipped.steps, text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
-    assert!(text.backward_whirl && shipped.backward_whirl && plain.backward_whirl);
-    assert!((text.steps as f64) < 1.1 * shipped.steps as f64, "{} steps at 1e4 against {} at 100", text.steps, shipped.steps);
+    let (shipped, text, off, plain) = (run("100", "true", "true"), run("1e4", "true", "true"), run("1e4", "true", "false"), run("1e4", "false", "false"));
+    eprintln!("steps {} at 1e4 on the manifold, {} settled off it, {} plain, {} at 100; whirl force {} vs {}", text.steps, off.steps, plain.steps, shipped.steps, text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
+    assert!(text.backward_whirl && shipped.backward_whirl && plain.backward_whirl && off.backward_whirl);
+    assert!((text.steps as f64) < 0.9 * shipped.steps as f64, "{} steps at 1e4 against {} at 100", text.steps, shipped.steps);
+    assert!((text.steps as f64) < 0.9 * off.steps as f64, "{} steps on the stick manifold against {} off it", text.steps, off.steps);
+    assert!((off.steps as f64) < 1.1 * shipped.steps as f64, "{} steps at 1e4 settled against {} at 100", off.steps, shipped.steps);
     assert!((plain.steps as f64) > 1.3 * shipped.steps as f64, "without settling {} steps at 1e4 against {} at 100", plain.steps, shipped.steps);
     let (a, b) = (text.whirl_mean_contact_force_n, shipped.whirl_mean_contact_force_n);
     assert!((a / b - 1.0).abs() < 5e-3, "whirl force {a} vs {b}");
+}
+
+/// On the stick manifold (`sim::stick_projection`) a step holds the stuck
+/// slips by their constraint, with each stage's own contact geometry; over
+/// the whole ring drop at the text's ε_f = 1e4 it must agree with the law's
+/// settled step at a tolerance ten times tighter (within 0.004 % of DOPRI5 at
+/// 1e-9, docs/validation.md) to 0.02 % in peak force, maximum penetration and
+/// AMB deflection ratio, and 0.05 % in whirl-phase force, minimum whirl
+/// frequency and backward-whirl duration (measured: 0.001–0.012 %). The
+/// mutation with each stage projected along the geometry at the step's start
+/// (first-order consistent: the tangent turns with the whirl) is 0.066 % off
+/// in peak force and fails.
+#[test]
+fn the_stick_manifold_step_agrees_with_the_laws_step_at_the_texts_friction_slope() {
+    let run = |extra: &[&str]| {
+        let mut set = vec!["bearing.0.friction.epsilon_f_s_per_m=1e4", "bearing.1.friction.epsilon_f_s_per_m=1e4"];
+        set.extend_from_slice(extra);
+        let c = case("ring-fixed-mu035", &set);
+        let r = simulate_drop(&c.name, c.model.clone(), &c.settings, &mut |_| {});
+        assert_eq!(r.summary.status, DropStatus::Completed);
+        r.summary
+    };
+    let (manifold, reference) = (run(&[]), run(&["solver.stick_manifold=false", "solver.tolerance=3e-7"]));
+    eprintln!("steps {} on the manifold, {} reference", manifold.steps, reference.steps);
+    assert!(manifold.backward_whirl && reference.backward_whirl);
+    let close = |name: &str, a: f64, b: f64, tol: f64| assert!((a / b - 1.0).abs() < tol, "{name}: {a} against {b}");
+    close("peak force", manifold.peak_contact_force_n, reference.peak_contact_force_n, 2e-4);
+    close("max penetration", manifold.max_penetration_m, reference.max_penetration_m, 2e-4);
+    close("deflection ratio", manifold.max_deflection_ratio, reference.max_deflection_ratio, 2e-4);
+    close("whirl force", manifold.whirl_mean_contact_force_n, reference.whirl_mean_contact_force_n, 5e-4);
+    close("min whirl", manifold.min_whirl_frequency_hz, reference.min_whirl_frequency_hz, 5e-4);
+    close("whirl duration", manifold.backward_whirl_duration_s, reference.backward_whirl_duration_s, 5e-4);
 }
 
 /// ARS443 ends each step on its last stage, whose friction terms satisfy

@@ -180,6 +180,7 @@ pub fn build_in(spec: &CaseSpec, default_name: &str, base_dir: &std::path::Path)
             max_step: positive("solver.max_step_s", s.max_step_s)?,
             jacobian_reuse_steps: s.jacobian_reuse_steps as usize,
             settle_stuck_slips: s.settle_stuck_slips,
+            stick_manifold: s.stick_manifold,
             ..ImexArk::default()
         }),
     };

@@ -958,6 +958,12 @@ pub struct SolverSpec {
     /// the plain additive step.
     #[serde(default = "default_settle")]
     pub settle_stuck_slips: bool,
+    /// IMEX methods: a step that starts with every friction term settled
+    /// holds the stuck slips by their constraint, with each stage's own
+    /// contact geometry (`sim::stick_projection`; default true). Off keeps
+    /// the law's slope in the stages.
+    #[serde(default = "default_settle")]
+    pub stick_manifold: bool,
 }
 
 impl Default for SolverSpec {
@@ -971,6 +977,7 @@ impl Default for SolverSpec {
             full_model: false,
             jacobian_reuse_steps: default_jacobian_reuse(),
             settle_stuck_slips: default_settle(),
+            stick_manifold: default_settle(),
         }
     }
 }

@@ -259,6 +259,21 @@ pub trait Component {
         }
         out.truncate(k);
     }
+    /// Appends only the coupling terms that carry a friction law, in
+    /// `coupling_stiff_terms`' order: what an integrator holding stuck slips
+    /// on their constraint asks at every stage.
+    fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        let start = out.len();
+        self.coupling_stiff_terms(port, x, out);
+        let mut k = start;
+        for i in start..out.len() {
+            if out[i].saturation.is_some() {
+                out.swap(k, i);
+                k += 1;
+            }
+        }
+        out.truncate(k);
+    }
 }
 
 #[cfg(test)]

@@ -299,14 +299,18 @@ impl OdeSystem for DropSystem {
     /// η̇ for velocities), the spin Ω and the component's own slice; the effect
     /// through `Φᵀ` (modal forces), `1/J_p` (spin) and the component's rates.
     fn stiff_jacobian(&self, _t: f64, y: &[f64], jac: &mut LowRankJacobian) {
-        self.stiff_terms_into(y, jac, false);
+        self.stiff_terms_into(y, jac, TermSet::All);
     }
 
     /// Only the terms that reach the rotor (the shaft contacts' normal force
     /// and friction slope); a bearing's internal stiffness (ball contacts,
     /// housing) stays explicit.
     fn coupling_stiff_jacobian(&self, _t: f64, y: &[f64], jac: &mut LowRankJacobian) {
-        self.stiff_terms_into(y, jac, true);
+        self.stiff_terms_into(y, jac, TermSet::Coupling);
+    }
+
+    fn friction_stiff_jacobian(&self, _t: f64, y: &[f64], jac: &mut LowRankJacobian) {
+        self.stiff_terms_into(y, jac, TermSet::Friction);
     }
 
     fn events(&self, y: &[f64], out: &mut [f64]) {
@@ -319,7 +323,7 @@ impl OdeSystem for DropSystem {
 impl DropSystem {
     /// The bearings' stiff terms as rank-one terms of T; `coupling_only`
     /// keeps those that act on or depend on the rotor.
-    fn stiff_terms_into(&self, y: &[f64], jac: &mut LowRankJacobian, coupling_only: bool) {
+    fn stiff_terms_into(&self, y: &[f64], jac: &mut LowRankJacobian, set: TermSet) {
         let m = self.n_modes;
         // Shared columns, four per bearing: the node's rows of Φ placed on η
         // (position gradients) and on η̇ (velocity gradients, and modal forces).
@@ -332,17 +336,18 @@ impl DropSystem {
                 }
             }
         }
-        let mut terms: Vec<StiffTerm> = Vec::new();
+        TERMS.with_borrow_mut(|terms| {
         for (i, b) in self.model.bearings.iter().enumerate() {
             terms.clear();
-            if coupling_only {
-                b.coupling_stiff_terms(&self.bearing_port(y, i), self.bearing_states(y, i), &mut terms);
-            } else {
-                b.stiff_terms(&self.bearing_port(y, i), self.bearing_states(y, i), &mut terms);
+            let (port, states) = (self.bearing_port(y, i), self.bearing_states(y, i));
+            match set {
+                TermSet::All => b.stiff_terms(&port, states, terms),
+                TermSet::Coupling => b.coupling_stiff_terms(&port, states, terms),
+                TermSet::Friction => b.friction_stiff_terms(&port, states, terms),
             }
             let o = self.bearing_offsets[i];
             let (pos_y, pos_z, vel_y, vel_z) = (4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3);
-            for term in &terms {
+            for term in terms.iter() {
                 jac.add_u_shared(vel_y, term.port_force[0]);
                 jac.add_u_shared(vel_z, term.port_force[1]);
                 jac.add_u(2 * m, term.spin_torque / self.polar_inertia);
@@ -360,5 +365,22 @@ impl DropSystem {
                 jac.end_saturating_term(term.saturation);
             }
         }
+        });
     }
+}
+
+/// Which of the bearings' stiff terms [`DropSystem::stiff_terms_into`] maps.
+#[derive(Debug, Clone, Copy)]
+enum TermSet {
+    All,
+    /// Those that reach the rotor.
+    Coupling,
+    /// Those of the coupling that carry a friction law.
+    Friction,
+}
+
+thread_local! {
+    /// The terms of one bearing as they are built: kept, since the stick
+    /// manifold asks for them at every stage.
+    static TERMS: std::cell::RefCell<Vec<StiffTerm>> = const { std::cell::RefCell::new(Vec::new()) };
 }

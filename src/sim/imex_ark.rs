@@ -42,10 +42,11 @@
 //! filtered through W⁻¹, as for RADAU5.
 
 use super::ark_tableau::{ARK436, ArkTableau, MAX_STAGES};
-use super::low_rank::{LowRankJacobian, SmallShift};
+use super::low_rank::{LowRankJacobian, SmallShift, fit_square};
 use super::ode::{Control, IntegrationError, IntegrationStats, OdeSystem, Step, StepObserver, all_finite};
 use super::onset::{Landing, OnsetLocator};
 use super::slip_settle::{SlipSettler, any_stuck};
+use super::stick_projection::{FrictionTerms, StickProjection};
 use super::stage_sum::combine;
 use super::step_control::{PiController, retry_after_failure};
 
@@ -70,11 +71,16 @@ pub struct ImexArk {
     /// Settle the stuck friction slips at each accepted step's end
     /// ([`super::slip_settle`]).
     pub settle_stuck_slips: bool,
+    /// Take a step that starts with every friction term settled on the stick
+    /// manifold ([`super::stick_projection`]): each stage's rates with the
+    /// stuck slips' own held at zero by the friction force, as in the limit
+    /// of the stiff law, instead of by the law's slope.
+    pub stick_manifold: bool,
 }
 
 impl Default for ImexArk {
     fn default() -> Self {
-        Self { tableau: ARK436, tolerance: 1e-7, max_step: 5e-5, initial_step: 1e-7, min_step: 1e-14, onset_tolerance: 1e-3, jacobian_reuse_steps: 3, settle_stuck_slips: true }
+        Self { tableau: ARK436, tolerance: 1e-7, max_step: 5e-5, initial_step: 1e-7, min_step: 1e-14, onset_tolerance: 1e-3, jacobian_reuse_steps: 3, settle_stuck_slips: true, stick_manifold: true }
     }
 }
 
@@ -128,24 +134,63 @@ impl ImexArk {
         // Whether the step starts with every friction term settled: its stages
         // then take each law's tangent (no Newton), see the module's comment.
         let mut settled_at_start = false;
+        // The step on the stick manifold: T's stiff part projected (frozen over
+        // the step), the friction terms at the step's start and at each stage.
+        let mut stick = StickProjection::default();
+        let (mut coupling_p, mut coupling_rows_p) = (nalgebra::DMatrix::<f64>::zeros(0, 0), Vec::new());
+        let (mut start_terms, mut stage_terms) = (FrictionTerms::new(n), FrictionTerms::new(n));
+        // Whether `start_terms` were built where this step starts (before its settling).
+        let mut start_terms_ready = false;
+        // Whether T only aged (same terms), so the settling still stands.
+        let mut t_aged = false;
+        // f(y_n) as the system gives it, while f[0] holds its projection.
+        let mut f0_raw = vec![0.0; n];
+        let mut f0_projected = false;
+        let mut manifold_declined = false;
+        let mut end_rates = Vec::new();
 
         while t < t_end {
             let h_try = h.min(self.max_step).min(t_end - t);
+            if f0_projected {
+                f[0].copy_from_slice(&f0_raw);
+                f0_projected = false;
+            }
             if !jacobian_fresh {
                 let r = build_t(sys, t, &y, &mut jac, &mut coupling, &mut coupling_rows, &mut y_built);
                 jacobian_fresh = true;
                 jacobian_age = 0;
-                // A T built here (a contact opened or closed, or it aged) may hold
-                // terms the last settling did not see: their stages get the Newton.
-                settled_at_start = false;
+                // A T built here for a contact that opened or closed may hold
+                // terms the last settling did not see: their stages get the
+                // Newton. One that only aged holds the same terms.
+                settled_at_start &= t_aged;
                 fit_to_terms(r, [&mut q, &mut z, &mut zphi], [&mut c, &mut p, &mut w, &mut offsets, &mut settle_rates]);
             }
+            t_aged = false;
             let r = jac.rank();
-            small.refactor(&coupling, h_try * gamma);
+            let saturating = r > 0 && jac.saturates();
+            let n_friction = (0..r).filter(|&k| jac.is_saturating(k)).count();
+            let projected = self.stick_manifold
+                && saturating
+                && settled_at_start
+                && !std::mem::take(&mut manifold_declined)
+                && stick.prepare(&coupling, (0..r).filter(|&k| jac.is_saturating(k)))
+                && (start_terms_ready || start_terms.build(sys, t, &y, n_friction));
+            start_terms_ready &= projected;
+            if projected {
+                stick.projected_coupling(&coupling, &mut coupling_p, &mut coupling_rows_p);
+                small.refactor(&coupling_p, h_try * gamma);
+            } else {
+                small.refactor(&coupling, h_try * gamma);
+            }
+            let rows = if projected { &coupling_rows_p } else { &coupling_rows };
             newton.invalidate();
             let mut singular = small.is_singular();
-            let saturating = r > 0 && jac.saturates();
             if r > 0 {
+                if projected {
+                    f0_raw.copy_from_slice(&f[0]);
+                    f0_projected = true;
+                    singular |= !start_terms.project(&mut f[0]);
+                }
                 jac.project(&f[0], &mut q[0]);
                 z[0].fill(0.0);
                 zphi[0].fill(0.0);
@@ -165,7 +210,7 @@ impl ImexArk {
                             p[a] += h_try * ae * q[j][a];
                         }
                     }
-                    for (pa, row) in p.iter_mut().zip(coupling_rows.chunks_exact(r)) {
+                    for (pa, row) in p.iter_mut().zip(rows.chunks_exact(r)) {
                         *pa += h_try * row.iter().zip(&c).map(|(x, y)| x * y).sum::<f64>();
                     }
                     let (zi, _) = z[i..].split_first_mut().expect("stage in range");
@@ -179,14 +224,33 @@ impl ImexArk {
                         zphi[i][a] = if saturating && !settled_at_start && !jac.nearly_linear(a, offsets[a], zi[a]) { jac.response_from(a, offsets[a], zi[a]).0 } else { zi[a] };
                         w[a] = h_try * c[a] + h_try * gamma * zphi[i][a];
                     }
+                    if projected {
+                        stick.project_coefficients(&mut w);
+                    }
                     jac.expand_add(&w, &mut y_stage);
                 }
                 sys.rhs(t + tab.c[i] * h_try, &y_stage, &mut rest[0]);
                 stats.rhs_evaluations += 1;
-                // q_i = V f_i feeds the later stages' right-hand sides; the last stage has none after it.
-                if r > 0 && i + 1 < stages {
+                if projected {
+                    // The stage's own friction terms (a contact that opened
+                    // within the step has none: the step is taken again off
+                    // the manifold).
+                    if !stage_terms.build(sys, t + tab.c[i] * h_try, &y_stage, n_friction) {
+                        manifold_declined = true;
+                        break;
+                    }
+                    singular |= !stage_terms.project(&mut rest[0]);
+                }
+                // q_i = V f_i feeds the later stages' right-hand sides; the last
+                // stage has none after it, except on the manifold, where its
+                // projected f enters the solution.
+                if r > 0 && (i + 1 < stages || projected) {
                     jac.project(&rest[0], &mut q[i]);
                 }
+            }
+            if manifold_declined {
+                stats.rejected_steps += 1;
+                continue;
             }
 
             // y_{n+1}: the last stage for a globally stiffly accurate pair, else
@@ -196,10 +260,10 @@ impl ImexArk {
                 y_new.copy_from_slice(&y_stage);
             } else {
                 weighted_sum(&y, &f, &tab.b_e, h_try, &mut y_new);
-                implicit_correction(&mut jac, &zphi, &tab.b_e, &tab.b_i, h_try, &mut w, &mut y_new);
+                implicit_correction(&mut jac, &zphi, &tab.b_e, &tab.b_i, h_try, &mut w, projected.then_some(&mut stick), &mut y_new);
             }
             weighted_sum(&zero, &f, &tab.e_e, h_try, &mut err_vec);
-            implicit_correction(&mut jac, &zphi, &tab.e_e, &tab.e_i, h_try, &mut w, &mut err_vec);
+            implicit_correction(&mut jac, &zphi, &tab.e_e, &tab.e_i, h_try, &mut w, projected.then_some(&mut stick), &mut err_vec);
             // The estimate filtered through W⁻¹ (Hairer & Wanner, *Solving ODEs II*,
             // IV.8). ARK436's embedding is not L-stable (R̂(−∞) = −0.15): along a
             // stiff term's quasi-steady path its raw estimate follows the slow
@@ -212,6 +276,9 @@ impl ImexArk {
                 singular |= !small.solve_in_place(&mut p);
                 for a in 0..r {
                     w[a] = h_try * gamma * p[a];
+                }
+                if projected {
+                    stick.project_coefficients(&mut w);
                 }
                 jac.expand_add(&w, &mut err_vec);
             }
@@ -237,7 +304,30 @@ impl ImexArk {
             // next step keeps it); f again where y moved.
             let mut settled_at_end = false;
             let mut built_at_end = false;
-            if self.settle_stuck_slips && saturating && any_stuck(&jac, &coupling, h_try) {
+            if projected {
+                // The creep put back on each law with the friction terms where the
+                // step ended; T serves on (its friction terms are inert on the
+                // manifold), and the next step stays on it if every term settles.
+                if stage_terms.build(sys, t + h_try, &y_new, n_friction) {
+                    let terms = &mut stage_terms.jac;
+                    end_rates.resize(terms.rank(), 0.0);
+                    terms.project(&f_new, &mut end_rates);
+                    let settled = settler.settle(terms, &stage_terms.coupling, h_try, &end_rates);
+                    if settled > 0 {
+                        err_vec.fill(0.0);
+                        terms.expand_add(settler.impulses(), &mut err_vec);
+                        if scaled_rms(&err_vec, |i| self.tolerance * (scales[i] + y_new[i].abs())) > SETTLE_WORTH {
+                            for (a, d) in y_new.iter_mut().zip(&err_vec) {
+                                *a += d;
+                            }
+                            sys.rhs(t + h_try, &y_new, &mut f_new);
+                            stats.rhs_evaluations += 1;
+                            stats.settled_steps += 1;
+                        }
+                    }
+                    settled_at_end = settled == n_friction;
+                }
+            } else if self.settle_stuck_slips && saturating && any_stuck(&jac, &coupling, h_try) {
                 let r = build_t(sys, t + h_try, &y_new, &mut jac, &mut coupling, &mut coupling_rows, &mut y_built);
                 built_at_end = true;
                 fit_to_terms(r, [&mut q, &mut z, &mut zphi], [&mut c, &mut p, &mut w, &mut offsets, &mut settle_rates]);
@@ -285,6 +375,17 @@ impl ImexArk {
                 Landing::Accept { contact_changed } => jacobian_fresh &= !contact_changed,
             }
             settled_at_start = settled_at_end;
+            f0_projected = false;
+            if projected {
+                if settled_at_end {
+                    // Built where this step ended: the next step's start.
+                    std::mem::swap(&mut start_terms, &mut stage_terms);
+                    start_terms_ready = true;
+                } else {
+                    // A term slides: off the manifold, with T afresh.
+                    jacobian_fresh = false;
+                }
+            }
             let verdict = observer.observe(&step);
             t += h_try;
             std::mem::swap(&mut y, &mut y_new);
@@ -301,8 +402,9 @@ impl ImexArk {
             } else {
                 jacobian_age += 1;
                 if jacobian_age >= self.jacobian_reuse_steps.max(1) {
+                    t_aged = jacobian_fresh;
                     jacobian_fresh = false;
-                } else if saturating && jacobian_fresh {
+                } else if saturating && jacobian_fresh && !projected {
                     // A frozen T serves on only while each friction law is nearly
                     // its tangent: at every stage of the step (else the Newton
                     // ran) and between where T was built and the next step's start.
@@ -377,6 +479,7 @@ fn implicit_correction(
     implicit: &[f64; MAX_STAGES],
     h: f64,
     w: &mut [f64],
+    stick: Option<&mut StickProjection>,
     out: &mut [f64],
 ) {
     if w.is_empty() || explicit == implicit {
@@ -390,6 +493,9 @@ fn implicit_correction(
                 *wa += d * x;
             }
         }
+    }
+    if let Some(stick) = stick {
+        stick.project_coefficients(w);
     }
     jac.expand_add(w, out);
 }
@@ -476,7 +582,7 @@ impl SaturationNewton {
             if jac.is_saturating(k) { self.sat.push(k) } else { self.lin.push(k) }
         }
         let (nn, nl) = (self.sat.len(), self.lin.len());
-        self.scratch.resize_mut(nl, nl, 0.0);
+        fit_square(&mut self.scratch, nl);
         for (i, &a) in self.lin.iter().enumerate() {
             for (j, &b) in self.lin.iter().enumerate() {
                 self.scratch[(i, j)] = coupling[(a, b)];

@@ -317,7 +317,13 @@ impl LowRankJacobian {
     /// rest as dense products of length g, formed once per term.
     pub fn coupling_into(&mut self, c: &mut DMatrix<f64>) {
         let (r, g) = (self.rank(), self.shared.len());
-        c.resize_mut(r, r, 0.0);
+        fit_square(c, r);
+        let (lo, hi) = self.shared_span();
+        let outside = |col: &[(usize, f64)]| col.iter().all(|(i, _)| !(lo..hi).contains(i));
+        if (0..r).all(|k| outside(self.v_col(k)) && outside(self.u_col(k))) {
+            self.coupling_apart_into(c);
+            return;
+        }
         let mut work = std::mem::take(&mut self.coupling_work);
         work.clear();
         work.resize(4 * r * g, 0.0);
@@ -325,7 +331,6 @@ impl LowRankJacobian {
         let (alpha, rest) = work.split_at_mut(r * g);
         let (v_dots, rest) = rest.split_at_mut(r * g);
         let (beta, u_dots) = rest.split_at_mut(r * g);
-        let (lo, hi) = self.shared_span();
         let at = |h: usize, i: usize| {
             let (start, values) = &self.shared[h];
             if i >= *start && i < start + values.len() { values[i - start] } else { 0.0 }
@@ -374,10 +379,53 @@ impl LowRankJacobian {
         self.coupling_work = work;
     }
 
+    /// [`LowRankJacobian::coupling_into`] where no term's sparse part meets a
+    /// shared column (a drop's terms: their sparse parts are the spin and the
+    /// bearing's own states, the shared columns the rotor's modal rows):
+    /// `v_a·u_b = v̂_a·û_b + α_aᵀ G β_b` over the few shared coefficients each
+    /// term has, without the length-g products.
+    fn coupling_apart_into(&mut self, c: &mut DMatrix<f64>) {
+        let (r, g) = (self.rank(), self.shared.len());
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.resize(self.n, 0.0);
+        // Both column-major.
+        let gram = self.gram.as_slice();
+        let out = c.as_mut_slice();
+        for b in 0..r {
+            for &(i, u) in self.u_col(b) {
+                scratch[i] += u;
+            }
+            for a in 0..r {
+                let sparse: f64 = self.v_col(a).iter().map(|&(i, v)| v * scratch[i]).sum();
+                let mut shared = 0.0;
+                for &(h, alpha) in self.v_shared(a) {
+                    for &(hb, beta) in self.u_shared(b) {
+                        shared += alpha * gram[h + hb * g] * beta;
+                    }
+                }
+                out[a + b * r] = sparse + shared;
+            }
+            for &(i, _) in self.u_col(b) {
+                scratch[i] = 0.0;
+            }
+        }
+        self.scratch = scratch;
+    }
+
     /// Factorises `W = I − hγ T` for the step at hand.
     pub fn shifted(&mut self, h_gamma: f64) -> ShiftedSolve<'_> {
         let coupling = self.coupling();
         ShiftedSolve { jac: self, h_gamma, small: SmallShift::new(&coupling, h_gamma) }
+    }
+}
+
+/// Gives `m` the shape n×n, keeping its storage where it has it already
+/// (nalgebra's `resize_mut` reallocates on every call, ~280 instructions,
+/// which the small solves here paid hundreds of thousands of times a drop);
+/// the caller writes every entry.
+pub fn fit_square(m: &mut DMatrix<f64>, n: usize) {
+    if m.shape() != (n, n) {
+        m.resize_mut(n, n, 0.0);
     }
 }
 
@@ -527,6 +575,50 @@ mod tests {
         let mut singular = SmallShift::new(&DMatrix::identity(2, 2), 1.0);
         assert!(singular.is_singular());
         assert!(!singular.solve_in_place(&mut [1.0, 1.0]));
+    }
+
+    /// Terms whose sparse parts lie apart from the shared columns (a drop's:
+    /// the shared columns on the rotor's modal states, the sparse parts on the
+    /// spin and a bearing's own states) take `coupling_apart_into`; VᵀU must
+    /// equal the dense product. Leaving out the Gram term, or a term's
+    /// repeated shared coefficient, fails it.
+    #[test]
+    fn the_coupling_of_terms_apart_from_the_shared_columns_is_the_dense_product() {
+        let n = 8;
+        let mut jac = LowRankJacobian::new(n);
+        let col = |shift: f64| -> Vec<f64> { (0..n).map(|i| if i < 4 { (i as f64 + shift).sin() } else { 0.0 }).collect() };
+        let shared = [col(0.3), col(1.7), col(-0.9)];
+        for s in &shared {
+            jac.add_shared(s.clone());
+        }
+        let (mut us, mut vs) = (Vec::new(), Vec::new());
+        for k in 0..3 {
+            let kf = k as f64;
+            let (mut u, mut v) = (DVector::<f64>::zeros(n), DVector::<f64>::zeros(n));
+            for (g, a, b) in [(k % 3, 0.6 + kf, -0.4 * kf), ((k + 1) % 3, -1.1, 0.8), (k % 3, 0.25, 0.0)] {
+                jac.add_u_shared(g, a);
+                jac.add_v_shared((g + 1) % 3, b + 0.3);
+                u += DVector::from_column_slice(&shared[g]) * a;
+                v += DVector::from_column_slice(&shared[(g + 1) % 3]) * (b + 0.3);
+            }
+            for (i, x, y) in [(4 + k, 1.5, -0.7), (7, -0.3 * kf, 2.0)] {
+                jac.add_u(i, x);
+                jac.add_v(i, y);
+                u[i] += x;
+                v[i] += y;
+            }
+            jac.end_term();
+            us.push(u);
+            vs.push(v);
+        }
+        let mut c = DMatrix::zeros(0, 0);
+        jac.coupling_into(&mut c);
+        for a in 0..3 {
+            for b in 0..3 {
+                let expect = vs[a].dot(&us[b]);
+                assert!((c[(a, b)] - expect).abs() < 1e-12, "C[{a},{b}] {} vs {expect}", c[(a, b)]);
+            }
+        }
     }
 
     #[test]

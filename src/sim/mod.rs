@@ -17,6 +17,7 @@ mod slip_settle;
 mod stage_sum;
 mod step_control;
 mod step_peak;
+mod stick_projection;
 mod summary;
 #[cfg(test)]
 mod test_systems;

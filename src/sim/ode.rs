@@ -33,6 +33,13 @@ pub trait OdeSystem {
     fn coupling_stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut LowRankJacobian) {
         self.stiff_jacobian(t, y, jac);
     }
+    /// The terms of [`OdeSystem::coupling_stiff_jacobian`] that carry a
+    /// friction law, in its order: what a step on the stick manifold
+    /// ([`super::stick_projection`]) asks at each stage. Default: all coupling
+    /// terms (the caller keeps those with a law).
+    fn friction_stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut LowRankJacobian) {
+        self.coupling_stiff_jacobian(t, y, jac);
+    }
 }
 
 /// One accepted step, with the derivatives at both ends (for Hermite interpolation).

@@ -25,7 +25,7 @@
 
 use nalgebra::DMatrix;
 
-use super::low_rank::{LowRankJacobian, SmallShift};
+use super::low_rank::{LowRankJacobian, SmallShift, fit_square};
 
 /// hλ beyond which a friction term counts as stuck. At the text's ε_f = 1e4
 /// a rolling shaft's hλ is 1e3–1e4; at the shipped ε_f = 100 it stays below
@@ -82,7 +82,7 @@ impl SlipSettler {
         self.stuck.extend((0..r).filter(|&k| is_stuck(jac, coupling, h, k)));
         'terms: while !self.stuck.is_empty() {
             let m = self.stuck.len();
-            self.block.resize_mut(m, m, 0.0);
+            fit_square(&mut self.block, m);
             for (i, &a) in self.stuck.iter().enumerate() {
                 for (j, &b) in self.stuck.iter().enumerate() {
                     self.block[(i, j)] = f64::from(u8::from(i == j)) - coupling[(a, b)];

@@ -99,4 +99,7 @@ impl Component for AuxBearing {
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         dispatch!(self, b => b.coupling_stiff_terms(port, x, out))
     }
+    fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        dispatch!(self, b => b.friction_stiff_terms(port, x, out))
+    }
 }

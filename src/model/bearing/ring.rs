@@ -94,6 +94,10 @@ impl Component for RingBearing {
         self.shaft.coupling_stiff_terms(port, x, self.mass, self.spin_inertia, out);
     }
 
+    fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        self.shaft.friction_stiff_terms(port, x, self.mass, self.spin_inertia, out);
+    }
+
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.stiff_terms(port, x, self.mass, self.spin_inertia, out);
         crate::model::support::damping_stiff_terms(&self.support, [x[0], x[1]], [x[2], x[3]], &x[OWN_STATES..], self.mass, [0, 1], [2, 3], out);

@@ -135,8 +135,20 @@ impl ShaftRaceContact {
         self.terms(port, x, race_mass, race_inertia, false, out);
     }
 
+    /// The friction term of [`ShaftRaceContact::coupling_stiff_terms`] alone
+    /// (the normal force's partials left unevaluated).
+    pub fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, out: &mut Vec<StiffTerm>) {
+        self.terms_of(port, x, race_mass, race_inertia, false, false, out);
+    }
+
     /// Both terms; the friction term's gradient holds `μ ∇F_N` only with `normal_share`.
     fn terms(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, normal_share: bool, out: &mut Vec<StiffTerm>) {
+        self.terms_of(port, x, race_mass, race_inertia, normal_share, true, out);
+    }
+
+    /// The normal force's term where `normal`, and the friction's.
+    #[allow(clippy::too_many_arguments)]
+    fn terms_of(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, normal_share: bool, normal: bool, out: &mut Vec<StiffTerm>) {
         let race = RaceMotion::from_states(x);
         let s = self.evaluate(port, &race);
         if s.normal_force <= 0.0 {
@@ -145,8 +157,9 @@ impl ShaftRaceContact {
         let (n, t) = (s.normal, [-s.normal[1], s.normal[0]]);
         let dv = [port.velocity[0] - race.velocity[0], port.velocity[1] - race.velocity[1]];
         let rate = dv[0] * n[0] + dv[1] * n[1];
-        let (k_n, c_n) = self.contact.normal_force_partials(s.penetration, rate);
+        let (k_n, c_n) = if normal || normal_share { self.contact.normal_force_partials(s.penetration, rate) } else { (0.0, 0.0) };
         let (r_r, r_b) = (self.shaft_radius, self.race_radius());
+        if normal {
         out.push(StiffTerm {
             d_position: [k_n * n[0], k_n * n[1]],
             d_velocity: [c_n * n[0], c_n * n[1]],
@@ -157,6 +170,7 @@ impl ShaftRaceContact {
             rates: [(2, n[0] / race_mass), (3, n[1] / race_mass), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
             saturation: None,
         });
+        }
         let law = SlipSaturation::new(self.friction, s.normal_force, s.slip);
         let mu = if normal_share { law.coefficient() } else { 0.0 };
         let slope = law.slope();
