@@ -283,6 +283,58 @@ fn the_texts_friction_regularisation_costs_no_more_than_the_shipped_one() {
     assert!((a / b - 1.0).abs() < 5e-3, "whirl force {a} vs {b}");
 }
 
+/// The stick manifold reads each stage's friction terms off its right-hand
+/// side's own contact evaluations (`OdeSystem::rhs_with_friction_terms`); they
+/// must be the rates and the terms of the two calls apart, at a state in
+/// contact with the shaft rolling on the race (ring AB, its own fused path)
+/// and on a ball AB (the default path).
+#[test]
+fn the_friction_terms_read_off_the_right_hand_side_are_those_built_apart() {
+    use catcher::sim::LowRankJacobian;
+    for name in ["ring-fixed-mu035", "ball-fixed-mu035"] {
+        let c = case(name, &["bearing.0.friction.epsilon_f_s_per_m=1e4", "bearing.1.friction.epsilon_f_s_per_m=1e4"]);
+        let sys = DropSystem::new(c.model.clone(), c.settings.modal_cutoff_hz);
+        // The first millisecond's end with both shafts in contact.
+        struct Last(Vec<f64>);
+        impl StepObserver for Last {
+            fn observe(&mut self, s: &catcher::sim::Step) -> catcher::sim::Control {
+                self.0.copy_from_slice(s.y1);
+                catcher::sim::Control::Continue
+            }
+        }
+        let mut y = sys.initial_state();
+        let mut last = Last(y.clone());
+        let (mut t, mut contact) = (0.0, false);
+        while !contact && t < 0.05 {
+            Rk4 { step: 2e-7 }.integrate(&sys, t, &y, t + 1e-3, &mut last).expect("integrates");
+            t += 1e-3;
+            y.copy_from_slice(&last.0);
+            let mut probe = LowRankJacobian::new(y.len());
+            sys.friction_stiff_jacobian(t, &y, &mut probe);
+            contact = probe.rank() == 2;
+        }
+        assert!(contact, "{name}: no state with both shafts in contact");
+        let n = y.len();
+        let (mut f_apart, mut f_fused) = (vec![0.0; n], vec![0.0; n]);
+        let (mut apart, mut fused) = (LowRankJacobian::new(n), LowRankJacobian::new(n));
+        sys.rhs(t, &y, &mut f_apart);
+        sys.friction_stiff_jacobian(t, &y, &mut apart);
+        sys.rhs_with_friction_terms(t, &y, &mut f_fused, &mut fused);
+        assert_eq!(f_apart, f_fused, "{name}: rates");
+        assert_eq!(apart.rank(), fused.rank());
+        let probe: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let (mut qa, mut qf) = (vec![0.0; apart.rank()], vec![0.0; fused.rank()]);
+        apart.project(&probe, &mut qa);
+        fused.project(&probe, &mut qf);
+        assert_eq!(qa, qf, "{name}: gradients");
+        let (mut ea, mut ef) = (vec![0.0; n], vec![0.0; n]);
+        apart.expand_add(&[1.0, -0.5], &mut ea);
+        fused.expand_add(&[1.0, -0.5], &mut ef);
+        assert_eq!(ea, ef, "{name}: effects");
+        assert!((0..fused.rank()).all(|k| fused.is_saturating(k)), "{name}: only friction terms");
+    }
+}
+
 /// On the stick manifold (`sim::stick_projection`) a step holds the stuck
 /// slips by their constraint, with each stage's own contact geometry; over
 /// the whole ring drop at the text's ε_f = 1e4 it must agree with the law's

@@ -262,6 +262,13 @@ pub trait Component {
     /// Appends only the coupling terms that carry a friction law, in
     /// `coupling_stiff_terms`' order: what an integrator holding stuck slips
     /// on their constraint asks at every stage.
+    /// [`Component::rhs`] and [`Component::friction_stiff_terms`] at one
+    /// state, for a component whose contact both read to evaluate it once.
+    fn rhs_with_friction_terms(&self, port: &RotorPort, x: &[f64], dx: &mut [f64], out: &mut Vec<StiffTerm>) -> PortLoad {
+        let load = self.rhs(port, x, dx);
+        self.friction_stiff_terms(port, x, out);
+        load
+    }
     fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         let start = out.len();
         self.coupling_stiff_terms(port, x, out);

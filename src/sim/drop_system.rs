@@ -227,52 +227,13 @@ impl OdeSystem for DropSystem {
     }
 
     fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-        let m = self.n_modes;
-        let (eta, rest) = y.split_at(m);
-        let (eta_dot, rest) = rest.split_at(m);
-        let (omega, angle) = (rest[0], rest[1]);
-        let (d_eta, d_rest) = dy.split_at_mut(m);
-        let (modal_force, d_rest) = d_rest.split_at_mut(m);
-        let (d_spin, d_components) = d_rest.split_at_mut(2);
-        d_eta.copy_from_slice(eta_dot);
-        modal_force.copy_from_slice(&self.gravity_load);
+        self.rates(y, dy, None);
+    }
 
-        // Stages 1–2: ports and components.
-        let mut spin_torque = 0.0;
-        for (i, b) in self.model.bearings.iter().enumerate() {
-            let r = &self.bearing_readers[i];
-            let port = RotorPort { position: r.read(eta), velocity: r.read(eta_dot), spin_speed: omega };
-            let o = self.bearing_offsets[i] - 2 * m - 2;
-            let ns = b.n_states();
-            let o_y = self.bearing_offsets[i];
-            let load = b.rhs(&port, &y[o_y..o_y + ns], &mut d_components[o..o + ns]);
-            r.load(load.force, modal_force);
-            spin_torque += load.spin_torque;
-        }
-
-        // Stage 3: spin, eq. (21).
-        let spin_acceleration = spin_torque / self.polar_inertia;
-        d_spin[0] = spin_acceleration;
-        d_spin[1] = omega;
-
-        // Stage 4: external loads.
-        for (a, r) in self.model.ambs.iter().zip(&self.amb_readers) {
-            if a.is_active() {
-                r.load_spring(a.stiffness, a.damping, eta, eta_dot, modal_force);
-            }
-        }
-        for (u, r) in self.model.imbalances.iter().zip(&self.imbalance_readers) {
-            r.load(u.force(angle, omega, spin_acceleration), modal_force);
-        }
-        for (s, r) in &self.drop_supports {
-            r.load_spring(s.stiffness, s.damping, eta, eta_dot, modal_force);
-        }
-
-        // Stage 5: rotor, eq. (28) in modal coordinates.
-        for j in 0..m {
-            let gyro = self.gyroscopic.row_dot(j, eta_dot);
-            modal_force[j] -= self.damping[j] * eta_dot[j] + omega * gyro + self.basis.omega2[j] * eta[j];
-        }
+    /// The rates and, from the same contact evaluations, the friction terms.
+    fn rhs_with_friction_terms(&self, _t: f64, y: &[f64], dy: &mut [f64], jac: &mut LowRankJacobian) {
+        self.ensure_shared(jac);
+        self.rates(y, dy, Some(jac));
     }
 
     fn scales(&self) -> Vec<f64> {
@@ -324,9 +285,85 @@ impl DropSystem {
     /// The bearings' stiff terms as rank-one terms of T; `coupling_only`
     /// keeps those that act on or depend on the rotor.
     fn stiff_terms_into(&self, y: &[f64], jac: &mut LowRankJacobian, set: TermSet) {
+        self.ensure_shared(jac);
+        TERMS.with_borrow_mut(|terms| {
+            for (i, b) in self.model.bearings.iter().enumerate() {
+                terms.clear();
+                let (port, states) = (self.bearing_port(y, i), self.bearing_states(y, i));
+                match set {
+                    TermSet::All => b.stiff_terms(&port, states, terms),
+                    TermSet::Coupling => b.coupling_stiff_terms(&port, states, terms),
+                    TermSet::Friction => b.friction_stiff_terms(&port, states, terms),
+                }
+                self.map_terms(i, terms, jac);
+            }
+        });
+    }
+
+    /// f(y), with each bearing's friction terms added to `jac` where given.
+    #[inline]
+    fn rates(&self, y: &[f64], dy: &mut [f64], mut jac: Option<&mut LowRankJacobian>) {
         let m = self.n_modes;
-        // Shared columns, four per bearing: the node's rows of Φ placed on η
-        // (position gradients) and on η̇ (velocity gradients, and modal forces).
+        let (eta, rest) = y.split_at(m);
+        let (eta_dot, rest) = rest.split_at(m);
+        let (omega, angle) = (rest[0], rest[1]);
+        let (d_eta, d_rest) = dy.split_at_mut(m);
+        let (modal_force, d_rest) = d_rest.split_at_mut(m);
+        let (d_spin, d_components) = d_rest.split_at_mut(2);
+        d_eta.copy_from_slice(eta_dot);
+        modal_force.copy_from_slice(&self.gravity_load);
+
+        // Stages 1–2: ports and components.
+        let mut spin_torque = 0.0;
+        for (i, b) in self.model.bearings.iter().enumerate() {
+            let r = &self.bearing_readers[i];
+            let port = RotorPort { position: r.read(eta), velocity: r.read(eta_dot), spin_speed: omega };
+            let o = self.bearing_offsets[i] - 2 * m - 2;
+            let ns = b.n_states();
+            let o_y = self.bearing_offsets[i];
+            let (states, d) = (&y[o_y..o_y + ns], &mut d_components[o..o + ns]);
+            let load = match jac.as_deref_mut() {
+                None => b.rhs(&port, states, d),
+                Some(jac) => TERMS.with_borrow_mut(|terms| {
+                    terms.clear();
+                    let load = b.rhs_with_friction_terms(&port, states, d, terms);
+                    self.map_terms(i, terms, jac);
+                    load
+                }),
+            };
+            r.load(load.force, modal_force);
+            spin_torque += load.spin_torque;
+        }
+
+        // Stage 3: spin, eq. (21).
+        let spin_acceleration = spin_torque / self.polar_inertia;
+        d_spin[0] = spin_acceleration;
+        d_spin[1] = omega;
+
+        // Stage 4: external loads.
+        for (a, r) in self.model.ambs.iter().zip(&self.amb_readers) {
+            if a.is_active() {
+                r.load_spring(a.stiffness, a.damping, eta, eta_dot, modal_force);
+            }
+        }
+        for (u, r) in self.model.imbalances.iter().zip(&self.imbalance_readers) {
+            r.load(u.force(angle, omega, spin_acceleration), modal_force);
+        }
+        for (s, r) in &self.drop_supports {
+            r.load_spring(s.stiffness, s.damping, eta, eta_dot, modal_force);
+        }
+
+        // Stage 5: rotor, eq. (28) in modal coordinates.
+        for j in 0..m {
+            let gyro = self.gyroscopic.row_dot(j, eta_dot);
+            modal_force[j] -= self.damping[j] * eta_dot[j] + omega * gyro + self.basis.omega2[j] * eta[j];
+        }
+    }
+
+    /// Shared columns, four per bearing: the node's rows of Φ placed on η
+    /// (position gradients) and on η̇ (velocity gradients, and modal forces).
+    fn ensure_shared(&self, jac: &mut LowRankJacobian) {
+        let m = self.n_modes;
         if jac.n_shared() == 0 {
             for r in &self.bearing_readers {
                 for (row, offset) in [(&r.y, 0), (&r.z, 0), (&r.y, m), (&r.z, m)] {
@@ -336,36 +373,32 @@ impl DropSystem {
                 }
             }
         }
-        TERMS.with_borrow_mut(|terms| {
-        for (i, b) in self.model.bearings.iter().enumerate() {
-            terms.clear();
-            let (port, states) = (self.bearing_port(y, i), self.bearing_states(y, i));
-            match set {
-                TermSet::All => b.stiff_terms(&port, states, terms),
-                TermSet::Coupling => b.coupling_stiff_terms(&port, states, terms),
-                TermSet::Friction => b.friction_stiff_terms(&port, states, terms),
+    }
+
+    /// Bearing i's terms onto the drop's state: the gradient through the
+    /// node's rows of Φ, the spin and the bearing's own slice; the effect
+    /// through Φᵀ, 1/J_p and the bearing's rates.
+    fn map_terms(&self, i: usize, terms: &[StiffTerm], jac: &mut LowRankJacobian) {
+        let m = self.n_modes;
+        let o = self.bearing_offsets[i];
+        let (pos_y, pos_z, vel_y, vel_z) = (4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3);
+        for term in terms {
+            jac.add_u_shared(vel_y, term.port_force[0]);
+            jac.add_u_shared(vel_z, term.port_force[1]);
+            jac.add_u(2 * m, term.spin_torque / self.polar_inertia);
+            for &(k, rate) in &term.rates {
+                jac.add_u(o + k, rate);
             }
-            let o = self.bearing_offsets[i];
-            let (pos_y, pos_z, vel_y, vel_z) = (4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3);
-            for term in terms.iter() {
-                jac.add_u_shared(vel_y, term.port_force[0]);
-                jac.add_u_shared(vel_z, term.port_force[1]);
-                jac.add_u(2 * m, term.spin_torque / self.polar_inertia);
-                for &(k, rate) in &term.rates {
-                    jac.add_u(o + k, rate);
-                }
-                jac.add_v_shared(pos_y, term.d_position[0]);
-                jac.add_v_shared(pos_z, term.d_position[1]);
-                jac.add_v_shared(vel_y, term.d_velocity[0]);
-                jac.add_v_shared(vel_z, term.d_velocity[1]);
-                jac.add_v(2 * m, term.d_spin);
-                for &(k, d) in &term.d_states {
-                    jac.add_v(o + k, d);
-                }
-                jac.end_saturating_term(term.saturation);
+            jac.add_v_shared(pos_y, term.d_position[0]);
+            jac.add_v_shared(pos_z, term.d_position[1]);
+            jac.add_v_shared(vel_y, term.d_velocity[0]);
+            jac.add_v_shared(vel_z, term.d_velocity[1]);
+            jac.add_v(2 * m, term.d_spin);
+            for &(k, d) in &term.d_states {
+                jac.add_v(o + k, d);
             }
+            jac.end_saturating_term(term.saturation);
         }
-        });
     }
 }
 

@@ -34,6 +34,15 @@
 //! ring-fixed drop for no change in its results (docs/validation.md,
 //! "Stuck slips settled").
 //!
+//! A step that starts with every friction term settled is taken on the
+//! stick manifold ([`super::stick_projection`]): each stage's rates are
+//! projected so that the stuck slips stay put, with that stage's own friction
+//! terms (from the same contact evaluations as its right-hand side), and T's
+//! stiff part is projected alike and frozen. The stuck slips then leave the
+//! step's accuracy; at the text's ε_f the ring drop takes 0.83× the steps of
+//! ε_f = 100 (1.29× settled alone) at the same accuracy (docs/validation.md,
+//! "Steps on the stick manifold").
+//!
 //! Where ROS34PW2 (a third-order W-method, every stiff term implicit) has to
 //! resolve the balls' radial ringing with its own third-order accuracy, this
 //! method leaves everything but the coupling terms to a fourth-order explicit
@@ -229,13 +238,14 @@ impl ImexArk {
                     }
                     jac.expand_add(&w, &mut y_stage);
                 }
-                sys.rhs(t + tab.c[i] * h_try, &y_stage, &mut rest[0]);
                 stats.rhs_evaluations += 1;
-                if projected {
-                    // The stage's own friction terms (a contact that opened
-                    // within the step has none: the step is taken again off
-                    // the manifold).
-                    if !stage_terms.build(sys, t + tab.c[i] * h_try, &y_stage, n_friction) {
+                if !projected {
+                    sys.rhs(t + tab.c[i] * h_try, &y_stage, &mut rest[0]);
+                } else {
+                    // The stage's own friction terms, from the right-hand
+                    // side's contact evaluations (a contact that opened within
+                    // the step has none: the step is taken again off the manifold).
+                    if !stage_terms.build_with_rhs(sys, t + tab.c[i] * h_try, &y_stage, &mut rest[0], n_friction) {
                         manifold_declined = true;
                         break;
                     }
@@ -285,6 +295,7 @@ impl ImexArk {
             let err = scaled_rms(&err_vec, |i| self.tolerance * (scales[i] + y[i].abs().max(y_new[i].abs())));
 
             let finite = !singular && all_finite(&y_new);
+            let mut end_terms_built = false;
             if !finite || !err.is_finite() || err > 1.0 {
                 h = retry_after_failure(&mut control, h_try, err, finite, self.min_step, t, &mut stats)?;
                 continue;
@@ -294,6 +305,10 @@ impl ImexArk {
             // next step's first stage (the last stage's f where that is y_{n+1}).
             if tab.ends_on_last_stage {
                 std::mem::swap(&mut f_new, &mut f[stages - 1]);
+            } else if projected {
+                // With the friction terms there, for the settling.
+                end_terms_built = stage_terms.build_with_rhs(sys, t + h_try, &y_new, &mut f_new, n_friction);
+                stats.rhs_evaluations += 1;
             } else {
                 sys.rhs(t + h_try, &y_new, &mut f_new);
                 stats.rhs_evaluations += 1;
@@ -308,7 +323,7 @@ impl ImexArk {
                 // The creep put back on each law with the friction terms where the
                 // step ended; T serves on (its friction terms are inert on the
                 // manifold), and the next step stays on it if every term settles.
-                if stage_terms.build(sys, t + h_try, &y_new, n_friction) {
+                if end_terms_built {
                     let terms = &mut stage_terms.jac;
                     end_rates.resize(terms.rank(), 0.0);
                     terms.project(&f_new, &mut end_rates);

@@ -40,6 +40,13 @@ pub trait OdeSystem {
     fn friction_stiff_jacobian(&self, t: f64, y: &[f64], jac: &mut LowRankJacobian) {
         self.coupling_stiff_jacobian(t, y, jac);
     }
+    /// [`OdeSystem::rhs`] and [`OdeSystem::friction_stiff_jacobian`] at one
+    /// state (`jac` cleared by the caller), for a system that reads both off
+    /// the same contact evaluations. Default: the two calls.
+    fn rhs_with_friction_terms(&self, t: f64, y: &[f64], dy: &mut [f64], jac: &mut LowRankJacobian) {
+        self.rhs(t, y, dy);
+        self.friction_stiff_jacobian(t, y, jac);
+    }
 }
 
 /// One accepted step, with the derivatives at both ends (for Hermite interpolation).

@@ -174,6 +174,18 @@ impl FrictionTerms {
     pub fn build<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], expected: usize) -> bool {
         self.jac.clear();
         sys.friction_stiff_jacobian(t, y, &mut self.jac);
+        self.prepare(expected)
+    }
+
+    /// As [`FrictionTerms::build`], with f(y) from the same contact
+    /// evaluations ([`OdeSystem::rhs_with_friction_terms`]).
+    pub fn build_with_rhs<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64], f: &mut [f64], expected: usize) -> bool {
+        self.jac.clear();
+        sys.rhs_with_friction_terms(t, y, f, &mut self.jac);
+        self.prepare(expected)
+    }
+
+    fn prepare(&mut self, expected: usize) -> bool {
         let r = self.jac.rank();
         self.jac.coupling_into(&mut self.coupling);
         let jac = &self.jac;

@@ -102,4 +102,7 @@ impl Component for AuxBearing {
     fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         dispatch!(self, b => b.friction_stiff_terms(port, x, out))
     }
+    fn rhs_with_friction_terms(&self, port: &RotorPort, x: &[f64], dx: &mut [f64], out: &mut Vec<StiffTerm>) -> PortLoad {
+        dispatch!(self, b => b.rhs_with_friction_terms(port, x, dx, out))
+    }
 }

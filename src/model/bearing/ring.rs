@@ -57,17 +57,14 @@ impl Component for RingBearing {
     #[inline]
     fn rhs(&self, port: &RotorPort, x: &[f64], dx: &mut [f64]) -> PortLoad {
         let s = self.shaft.evaluate(port, &RaceMotion::from_states(x));
-        let on_shaft = s.force_on_shaft();
-        let (own, support_x) = x.split_at(OWN_STATES);
-        let (d_own, d_support) = dx.split_at_mut(OWN_STATES);
-        let housing = self.support.evaluate([own[0], own[1]], [own[2], own[3]], support_x, d_support);
-        d_own[0] = own[2];
-        d_own[1] = own[3];
-        let net = [housing.force[0] - on_shaft[0], housing.force[1] - on_shaft[1] - self.mass * self.gravity];
-        [d_own[2], d_own[3]] = housing.acceleration(self.mass, net);
-        let race_torque = self.shaft.race_radius() * s.friction_force + self.drag.torque(own[4], s.normal_force);
-        d_own[4] = race_torque / self.spin_inertia;
-        PortLoad { force: on_shaft, spin_torque: -self.shaft.shaft_radius * s.friction_force }
+        self.rates(&s, x, dx)
+    }
+
+    fn rhs_with_friction_terms(&self, port: &RotorPort, x: &[f64], dx: &mut [f64], out: &mut Vec<StiffTerm>) -> PortLoad {
+        let race = RaceMotion::from_states(x);
+        let s = self.shaft.evaluate(port, &race);
+        self.shaft.friction_term_of(&s, port, &race, self.mass, self.spin_inertia, out);
+        self.rates(&s, x, dx)
     }
 
     fn gap(&self, port: &RotorPort, x: &[f64]) -> f64 {
@@ -101,5 +98,24 @@ impl Component for RingBearing {
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.stiff_terms(port, x, self.mass, self.spin_inertia, out);
         crate::model::support::damping_stiff_terms(&self.support, [x[0], x[1]], [x[2], x[3]], &x[OWN_STATES..], self.mass, [0, 1], [2, 3], out);
+    }
+}
+
+impl RingBearing {
+    /// The race's and the housing's rates and the load on the shaft, with the
+    /// shaft contact evaluated at `s`.
+    #[inline(always)]
+    fn rates(&self, s: &crate::model::contact::ShaftRaceState, x: &[f64], dx: &mut [f64]) -> PortLoad {
+        let on_shaft = s.force_on_shaft();
+        let (own, support_x) = x.split_at(OWN_STATES);
+        let (d_own, d_support) = dx.split_at_mut(OWN_STATES);
+        let housing = self.support.evaluate([own[0], own[1]], [own[2], own[3]], support_x, d_support);
+        d_own[0] = own[2];
+        d_own[1] = own[3];
+        let net = [housing.force[0] - on_shaft[0], housing.force[1] - on_shaft[1] - self.mass * self.gravity];
+        [d_own[2], d_own[3]] = housing.acceleration(self.mass, net);
+        let race_torque = self.shaft.race_radius() * s.friction_force + self.drag.torque(own[4], s.normal_force);
+        d_own[4] = race_torque / self.spin_inertia;
+        PortLoad { force: on_shaft, spin_torque: -self.shaft.shaft_radius * s.friction_force }
     }
 }

@@ -151,6 +151,17 @@ impl ShaftRaceContact {
     fn terms_of(&self, port: &RotorPort, x: &[f64], race_mass: f64, race_inertia: f64, normal_share: bool, normal: bool, out: &mut Vec<StiffTerm>) {
         let race = RaceMotion::from_states(x);
         let s = self.evaluate(port, &race);
+        self.terms_at(&s, port, &race, race_mass, race_inertia, normal_share, normal, out);
+    }
+
+    /// [`ShaftRaceContact::friction_stiff_terms`] with the contact already
+    /// evaluated at `s` (for the race at `race`), as the right-hand side has it.
+    pub fn friction_term_of(&self, s: &ShaftRaceState, port: &RotorPort, race: &RaceMotion, race_mass: f64, race_inertia: f64, out: &mut Vec<StiffTerm>) {
+        self.terms_at(s, port, race, race_mass, race_inertia, false, false, out);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn terms_at(&self, s: &ShaftRaceState, port: &RotorPort, race: &RaceMotion, race_mass: f64, race_inertia: f64, normal_share: bool, normal: bool, out: &mut Vec<StiffTerm>) {
         if s.normal_force <= 0.0 {
             return;
         }
