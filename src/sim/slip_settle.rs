@@ -28,7 +28,7 @@ use nalgebra::DMatrix;
 use super::low_rank::{LowRankJacobian, SmallShift, fit_square};
 
 /// hλ beyond which a friction term counts as stuck. At the text's ε_f = 1e4
-/// a rolling shaft's hλ is 1e3–1e4; at the shipped ε_f = 100 it stays below
+/// a rolling shaft's hλ is 1e3–1e4; at ε_f = 100 (the cases' value until session 24) it stays below
 /// 100 on every shipped case, whose drops are therefore unchanged. At 30 the
 /// ring SFD drop at 1e4 would settle too (25,665 steps over 0.1 s against
 /// 104,273), but ring-fixed-mu035 at ε_f = 100 would settle 13 % of its steps
