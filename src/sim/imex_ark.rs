@@ -178,7 +178,11 @@ impl ImexArk {
             let r = jac.rank();
             let saturating = r > 0 && jac.saturates();
             let n_friction = (0..r).filter(|&k| jac.is_saturating(k)).count();
+            // A pair whose steps end on their implicit stage (ARS443) holds the
+            // stuck slips there already, and hands its last stage's f on as
+            // f(y_{n+1}): it stays off the manifold.
             let projected = self.stick_manifold
+                && !tab.ends_on_last_stage
                 && saturating
                 && settled_at_start
                 && !std::mem::take(&mut manifold_declined)
