@@ -250,18 +250,16 @@ pub trait Component {
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         let start = out.len();
         self.stiff_terms(port, x, out);
-        let mut k = start;
-        for i in start..out.len() {
-            if out[i].reaches_rotor() {
-                out.swap(k, i);
-                k += 1;
-            }
-        }
-        out.truncate(k);
+        keep_terms(out, start, StiffTerm::reaches_rotor);
     }
     /// Appends only the coupling terms that carry a friction law, in
     /// `coupling_stiff_terms`' order: what an integrator holding stuck slips
     /// on their constraint asks at every stage.
+    fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
+        let start = out.len();
+        self.coupling_stiff_terms(port, x, out);
+        keep_terms(out, start, |t| t.saturation.is_some());
+    }
     /// [`Component::rhs`] and [`Component::friction_stiff_terms`] at one
     /// state, for a component whose contact both read to evaluate it once.
     fn rhs_with_friction_terms(&self, port: &RotorPort, x: &[f64], dx: &mut [f64], out: &mut Vec<StiffTerm>) -> PortLoad {
@@ -269,18 +267,18 @@ pub trait Component {
         self.friction_stiff_terms(port, x, out);
         load
     }
-    fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
-        let start = out.len();
-        self.coupling_stiff_terms(port, x, out);
-        let mut k = start;
-        for i in start..out.len() {
-            if out[i].saturation.is_some() {
-                out.swap(k, i);
-                k += 1;
-            }
+}
+
+/// Keeps, of the terms from `start` on, those `keep` accepts, in their order.
+fn keep_terms(out: &mut Vec<StiffTerm>, start: usize, keep: impl Fn(&StiffTerm) -> bool) {
+    let mut k = start;
+    for i in start..out.len() {
+        if keep(&out[i]) {
+            out.swap(k, i);
+            k += 1;
         }
-        out.truncate(k);
     }
+    out.truncate(k);
 }
 
 #[cfg(test)]

@@ -282,8 +282,7 @@ impl OdeSystem for DropSystem {
 }
 
 impl DropSystem {
-    /// The bearings' stiff terms as rank-one terms of T; `coupling_only`
-    /// keeps those that act on or depend on the rotor.
+    /// The bearings' stiff terms of the set `set` as rank-one terms of T.
     fn stiff_terms_into(&self, y: &[f64], jac: &mut LowRankJacobian, set: TermSet) {
         self.ensure_shared(jac);
         TERMS.with_borrow_mut(|terms| {
