@@ -97,6 +97,10 @@ pub struct StiffTerm {
     pub spin_torque: f64,
     /// Rates of the component's own states per newton of F: (state index, value).
     pub rates: [(usize, f64); STIFF_TERM_ENTRIES],
+    /// More rates per newton of F, as multiples of the component's dense rate
+    /// columns ([`Component::rate_columns`]): (column index, value). A force
+    /// on one node of a wavy spring moves all of them through M⁻¹.
+    pub rate_columns: [(usize, f64); 2],
     /// For a friction force `F = N μ(s)` (eq. 25) whose gradient above is
     /// `N μ'(s) ∇s`: the law itself, for an integrator that treats the
     /// saturation implicitly instead of its tangent.
@@ -241,16 +245,24 @@ pub trait Component {
     fn report(&self, port: &RotorPort, x: &[f64]) -> ContactReport;
     /// Mechanical energy stored in the component (kinetic and elastic), J.
     fn energy(&self, port: &RotorPort, x: &[f64]) -> f64;
+    /// Dense columns of the component's state rates that its stiff terms
+    /// combine ([`StiffTerm::rate_columns`]), each as (first state, values):
+    /// registered once, so a term names two of them instead of carrying them.
+    /// Default: none.
+    fn rate_columns(&self) -> Vec<(usize, Vec<f64>)> {
+        Vec::new()
+    }
     /// Appends the stiff parts of the component's Jacobian at this instant
     /// (contacts in load). Default: none, the component is integrated explicitly.
     fn stiff_terms(&self, _port: &RotorPort, _x: &[f64], _out: &mut Vec<StiffTerm>) {}
-    /// Appends only those stiff terms that reach the rotor (the coupling an
-    /// IMEX method treats implicitly), in `stiff_terms`' order. A component
-    /// whose own terms are many may skip building them.
+    /// Appends only those stiff terms an IMEX method treats implicitly, in
+    /// `stiff_terms`' order: those that reach the rotor, and friction terms
+    /// of the component's own (a support's friction contacts). A component
+    /// whose own terms are many may skip building the rest.
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         let start = out.len();
         self.stiff_terms(port, x, out);
-        keep_terms(out, start, StiffTerm::reaches_rotor);
+        keep_terms(out, start, |t| t.reaches_rotor() || t.saturation.is_some());
     }
     /// Appends only the coupling terms that carry a friction law, in
     /// `coupling_stiff_terms`' order: what an integrator holding stuck slips

@@ -85,6 +85,10 @@ pub struct DropSystem {
     polar_inertia: f64,
     bearing_readers: Vec<NodeReader>,
     bearing_offsets: Vec<usize>,
+    /// Each bearing's dense rate columns ([`Component::rate_columns`]), and
+    /// the index of its first among T's shared columns (after the rotor's four per bearing).
+    bearing_columns: Vec<Vec<(usize, Vec<f64>)>>,
+    column_base: Vec<usize>,
     amb_readers: Vec<NodeReader>,
     imbalance_readers: Vec<NodeReader>,
     /// Rotor supports engaged through the drop, with their readers.
@@ -121,6 +125,13 @@ impl DropSystem {
             bearing_offsets.push(offset);
             offset += b.n_states();
         }
+        let bearing_columns: Vec<Vec<(usize, Vec<f64>)>> = model.bearings.iter().map(|b| b.rate_columns()).collect();
+        let mut column_base = Vec::new();
+        let mut base = 4 * model.bearings.len();
+        for columns in &bearing_columns {
+            column_base.push(base);
+            base += columns.len();
+        }
         let amb_readers = model.ambs.iter().map(|a| NodeReader::new(&basis, a.node)).collect();
         let imbalance_readers = model.imbalances.iter().map(|u| NodeReader::new(&basis, u.node)).collect();
         let drop_supports =
@@ -135,6 +146,8 @@ impl DropSystem {
             gravity_load,
             bearing_readers,
             bearing_offsets,
+            bearing_columns,
+            column_base,
             amb_readers,
             imbalance_readers,
             drop_supports,
@@ -360,7 +373,8 @@ impl DropSystem {
     }
 
     /// Shared columns, four per bearing: the node's rows of Φ placed on η
-    /// (position gradients) and on η̇ (velocity gradients, and modal forces).
+    /// (position gradients) and on η̇ (velocity gradients, and modal forces);
+    /// then each bearing's own rate columns on its slice.
     fn ensure_shared(&self, jac: &mut LowRankJacobian) {
         let m = self.n_modes;
         if jac.n_shared() == 0 {
@@ -368,6 +382,13 @@ impl DropSystem {
                 for (row, offset) in [(&r.y, 0), (&r.z, 0), (&r.y, m), (&r.z, m)] {
                     let mut column = vec![0.0; self.dim];
                     column[offset..offset + m].copy_from_slice(row);
+                    jac.add_shared(column);
+                }
+            }
+            for (columns, &o) in self.bearing_columns.iter().zip(&self.bearing_offsets) {
+                for (start, values) in columns {
+                    let mut column = vec![0.0; self.dim];
+                    column[o + start..o + start + values.len()].copy_from_slice(values);
                     jac.add_shared(column);
                 }
             }
@@ -387,6 +408,9 @@ impl DropSystem {
             jac.add_u(2 * m, term.spin_torque / self.polar_inertia);
             for &(k, rate) in &term.rates {
                 jac.add_u(o + k, rate);
+            }
+            for &(h, a) in &term.rate_columns {
+                jac.add_u_shared(self.column_base[i] + h, a);
             }
             jac.add_v_shared(pos_y, term.d_position[0]);
             jac.add_v_shared(pos_z, term.d_position[1]);

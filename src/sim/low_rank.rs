@@ -38,6 +38,14 @@ pub struct LowRankJacobian {
     /// and their Gram matrix `s_gᵀ s_h`.
     shared: Vec<(usize, Vec<f64>)>,
     gram: DMatrix<f64>,
+    /// Which shared columns are nonzero at each state, by state (CSR:
+    /// `cover[cover_start[i]..cover_start[i + 1]]` holds (column, value) at state i).
+    cover_start: Vec<usize>,
+    cover: Vec<(usize, f64)>,
+    /// Whether the Gram matrix and the cover lag the shared columns.
+    shared_stale: bool,
+    /// Whether some term's gradient uses shared column g (only those are dotted in `project`).
+    v_shared_used: Vec<bool>,
     scratch: Vec<f64>,
     /// Buffers of [`LowRankJacobian::coupling_into`].
     coupling_work: Vec<f64>,
@@ -73,16 +81,60 @@ impl LowRankJacobian {
         let last = column.iter().rposition(|&v| v != 0.0).map_or(first, |l| l + 1);
         self.shared.push((first, column[first..last].to_vec()));
         let g = self.shared.len();
-        let dense = |k: usize| {
-            let mut d = vec![0.0; self.n];
-            let (start, values) = &self.shared[k];
-            d[*start..start + values.len()].copy_from_slice(values);
-            d
-        };
-        self.gram = DMatrix::from_fn(g, g, |i, j| dense(i).iter().zip(&dense(j)).map(|(a, b)| a * b).sum());
         self.shared_dots.resize(g, 0.0);
         self.shared_coefs.resize(g, 0.0);
+        self.v_shared_used.resize(g, false);
+        self.shared_stale = true;
         g - 1
+    }
+
+    /// The Gram matrix and the cover of the shared columns as registered, built
+    /// once after the last [`LowRankJacobian::add_shared`]: `G_gh = Σ_i s_g[i] s_h[i]`
+    /// over the states both touch (a rotor's modal rows and a support's mass
+    /// columns touch few states in common).
+    fn refresh_shared(&mut self) {
+        if !self.shared_stale {
+            return;
+        }
+        let (n, g) = (self.n, self.shared.len());
+        let mut count = vec![0usize; n + 1];
+        for (start, values) in &self.shared {
+            for (i, v) in values.iter().enumerate() {
+                if *v != 0.0 {
+                    count[start + i + 1] += 1;
+                }
+            }
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let mut cover = vec![(0usize, 0.0f64); count[n]];
+        let mut fill = count.clone();
+        for (h, (start, values)) in self.shared.iter().enumerate() {
+            for (i, &v) in values.iter().enumerate() {
+                if v != 0.0 {
+                    cover[fill[start + i]] = (h, v);
+                    fill[start + i] += 1;
+                }
+            }
+        }
+        let mut gram = DMatrix::zeros(g, g);
+        for i in 0..n {
+            let at = &cover[count[i]..count[i + 1]];
+            for &(a, x) in at {
+                for &(b, y) in at {
+                    gram[(a, b)] += x * y;
+                }
+            }
+        }
+        (self.cover_start, self.cover, self.gram) = (count, cover, gram);
+        self.shared_stale = false;
+    }
+
+    /// The shared columns nonzero at state i, with their values there.
+    #[inline]
+    fn covering(&self, i: usize) -> &[(usize, f64)] {
+        &self.cover[self.cover_start[i]..self.cover_start[i + 1]]
     }
 
     /// Adds `x` times shared column `g` to the effect column of the term being built.
@@ -98,6 +150,7 @@ impl LowRankJacobian {
     pub fn add_v_shared(&mut self, g: usize, x: f64) {
         if x != 0.0 {
             self.shared_v.push((g, x));
+            self.v_shared_used[g] = true;
         }
     }
 
@@ -171,6 +224,7 @@ impl LowRankJacobian {
         self.start_su.truncate(1);
         self.start_sv.truncate(1);
         self.saturation.clear();
+        self.v_shared_used.fill(false);
     }
 
     /// Appends the term `u vᵀ` from its nonzero entries (repeated indices add up).
@@ -261,7 +315,7 @@ impl LowRankJacobian {
     /// `out[k] = v_k · x`: the state seen by each term.
     pub fn project(&mut self, x: &[f64], out: &mut [f64]) {
         let mut dots = std::mem::take(&mut self.shared_dots);
-        for (d, (start, s)) in dots.iter_mut().zip(&self.shared) {
+        for ((d, (start, s)), _) in dots.iter_mut().zip(&self.shared).zip(&self.v_shared_used).filter(|(_, used)| **used) {
             *d = dot4(s, &x[*start..*start + s.len()]);
         }
         for (k, o) in out.iter_mut().enumerate().take(self.rank()) {
@@ -314,8 +368,12 @@ impl LowRankJacobian {
     /// α over the shared columns s_g for v, β for u),
     /// `v_a·u_b = v̂_a·û_b + (v̂_a·s)·β_b + α_a·(s·û_b + G β_b)`, G the Gram
     /// matrix: the sparse parts met through a scattered copy of each û_b, the
-    /// rest as dense products of length g, formed once per term.
+    /// sparse parts' dots with the shared columns through the columns that
+    /// cover each entry (a support node's velocity meets its own support's
+    /// mass columns, not the rotor's), and the rest over each term's few
+    /// shared coefficients.
     pub fn coupling_into(&mut self, c: &mut DMatrix<f64>) {
+        self.refresh_shared();
         let (r, g) = (self.rank(), self.shared.len());
         fit_square(c, r);
         let (lo, hi) = self.shared_span();
@@ -326,31 +384,19 @@ impl LowRankJacobian {
         }
         let mut work = std::mem::take(&mut self.coupling_work);
         work.clear();
-        work.resize(4 * r * g, 0.0);
-        // Per term, g values each: α_a, v̂_a·s, β_b, s·û_b + G β_b.
-        let (alpha, rest) = work.split_at_mut(r * g);
-        let (v_dots, rest) = rest.split_at_mut(r * g);
-        let (beta, u_dots) = rest.split_at_mut(r * g);
-        let at = |h: usize, i: usize| {
-            let (start, values) = &self.shared[h];
-            if i >= *start && i < start + values.len() { values[i - start] } else { 0.0 }
-        };
+        work.resize(2 * r * g, 0.0);
+        // Per term, g values each: v̂_a·s and s·û_b + G β_b.
+        let (v_dots, u_dots) = work.split_at_mut(r * g);
         for k in 0..r {
             let row = k * g..(k + 1) * g;
-            for &(h, a) in self.v_shared(k) {
-                alpha[k * g + h] += a;
-            }
-            for &(h, b) in self.u_shared(k) {
-                beta[k * g + h] += b;
-            }
-            for &(i, v) in self.v_col(k).iter().filter(|(i, _)| (lo..hi).contains(i)) {
-                for (h, d) in v_dots[row.clone()].iter_mut().enumerate() {
-                    *d += v * at(h, i);
+            for &(i, v) in self.v_col(k) {
+                for &(h, s) in self.covering(i) {
+                    v_dots[k * g + h] += v * s;
                 }
             }
-            for &(i, u) in self.u_col(k).iter().filter(|(i, _)| (lo..hi).contains(i)) {
-                for (h, d) in u_dots[row.clone()].iter_mut().enumerate() {
-                    *d += u * at(h, i);
+            for &(i, u) in self.u_col(k) {
+                for &(h, s) in self.covering(i) {
+                    u_dots[k * g + h] += u * s;
                 }
             }
             for &(h, b) in self.u_shared(k) {
@@ -359,17 +405,19 @@ impl LowRankJacobian {
                 }
             }
         }
-        let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
         let mut scratch = std::mem::take(&mut self.scratch);
         scratch.resize(self.n, 0.0);
         for b in 0..r {
             for &(i, u) in self.u_col(b) {
                 scratch[i] += u;
             }
-            let (beta_b, u_dots_b) = (&beta[b * g..(b + 1) * g], &u_dots[b * g..(b + 1) * g]);
+            let u_dots_b = &u_dots[b * g..(b + 1) * g];
             for a in 0..r {
                 let sparse: f64 = self.v_col(a).iter().map(|&(i, v)| v * scratch[i]).sum();
-                c[(a, b)] = sparse + dot(&v_dots[a * g..(a + 1) * g], beta_b) + dot(&alpha[a * g..(a + 1) * g], u_dots_b);
+                let v_dots_a = &v_dots[a * g..(a + 1) * g];
+                let via_u: f64 = self.u_shared(b).iter().map(|&(h, beta)| v_dots_a[h] * beta).sum();
+                let via_v: f64 = self.v_shared(a).iter().map(|&(h, alpha)| alpha * u_dots_b[h]).sum();
+                c[(a, b)] = sparse + via_u + via_v;
             }
             for &(i, _) in self.u_col(b) {
                 scratch[i] = 0.0;

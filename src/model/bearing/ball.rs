@@ -14,7 +14,7 @@
 
 use crate::model::component::{Component, ContactReport, PortLoad, RotorPort, StiffTerm};
 use crate::model::contact::{PointContact, RaceMotion, ShaftRaceContact};
-use crate::model::support::{Support, SupportLaw};
+use crate::model::support::{RaceStates, Support, SupportLaw};
 use crate::model::thermal::BearingThermal;
 
 use super::drag_torque::DragTorque;
@@ -188,6 +188,13 @@ impl BallBearing {
         RACE_STATES + 2 * self.n_balls
     }
 
+    /// The support's friction terms on the outer race (states 6–9).
+    fn support_friction_terms(&self, x: &[f64], out: &mut Vec<StiffTerm>) {
+        let n = self.thermal_offset() + self.n_thermal();
+        let race = RaceStates { mass: self.outer_race_mass, position: [6, 7], velocity: [8, 9], internal: n };
+        self.support.friction_stiff_terms([x[6], x[7]], [x[8], x[9]], &x[n..], &race, out);
+    }
+
     /// Temperature rises of the network nodes, K (`None` without the network).
     pub fn temperature_rises(&self, x: &[f64]) -> Option<[f64; 5]> {
         self.thermal.as_ref().map(|_| {
@@ -354,8 +361,15 @@ impl Component for BallBearing {
     }
 
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
-        // Of the terms `stiff_terms` builds only the shaft contact's reach the rotor.
+        // Of the terms `stiff_terms` builds the shaft contact's reach the
+        // rotor; the support's friction terms are the others an IMEX step takes implicitly.
         self.shaft.coupling_stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
+        self.support_friction_terms(x, out);
+    }
+
+    fn rate_columns(&self) -> Vec<(usize, Vec<f64>)> {
+        let n = self.thermal_offset() + self.n_thermal();
+        self.support.rate_columns().into_iter().map(|(start, values)| (n + start, values)).collect()
     }
 
     /// The shaft contact's two terms, and one term per loaded ball contact: the
@@ -366,6 +380,7 @@ impl Component for BallBearing {
     /// outer race (eqs. 13–17).
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.stiff_terms(port, x, self.inner_race_mass, self.race_spin_inertia, out);
+        self.support_friction_terms(x, out);
         let n = self.thermal_offset() + self.n_thermal();
         crate::model::support::damping_stiff_terms(&self.support, [x[6], x[7]], [x[8], x[9]], &x[n..], self.outer_race_mass, [6, 7], [8, 9], out);
         let beta = self.ball_contact_damping;

@@ -96,6 +96,9 @@ impl Component for AuxBearing {
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         dispatch!(self, b => b.stiff_terms(port, x, out))
     }
+    fn rate_columns(&self) -> Vec<(usize, Vec<f64>)> {
+        dispatch!(self, b => b.rate_columns())
+    }
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         dispatch!(self, b => b.coupling_stiff_terms(port, x, out))
     }

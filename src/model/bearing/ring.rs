@@ -6,7 +6,7 @@
 
 use crate::model::component::{Component, ContactReport, PortLoad, RotorPort, StiffTerm};
 use crate::model::contact::{RaceMotion, ShaftRaceContact};
-use crate::model::support::{Support, SupportLaw};
+use crate::model::support::{RaceStates, Support, SupportLaw};
 
 use super::drag_torque::DragTorque;
 
@@ -64,6 +64,7 @@ impl Component for RingBearing {
         let race = RaceMotion::from_states(x);
         let s = self.shaft.evaluate(port, &race);
         self.shaft.friction_term_of(&s, port, &race, self.mass, self.spin_inertia, out);
+        self.support_friction_terms(x, out);
         self.rates(&s, x, dx)
     }
 
@@ -89,19 +90,32 @@ impl Component for RingBearing {
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         // Of the terms `stiff_terms` builds only the shaft contact's reach the rotor.
         self.shaft.coupling_stiff_terms(port, x, self.mass, self.spin_inertia, out);
+        self.support_friction_terms(x, out);
     }
 
     fn friction_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.friction_stiff_terms(port, x, self.mass, self.spin_inertia, out);
+        self.support_friction_terms(x, out);
+    }
+
+    fn rate_columns(&self) -> Vec<(usize, Vec<f64>)> {
+        self.support.rate_columns().into_iter().map(|(start, values)| (OWN_STATES + start, values)).collect()
     }
 
     fn stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
         self.shaft.stiff_terms(port, x, self.mass, self.spin_inertia, out);
+        self.support_friction_terms(x, out);
         crate::model::support::damping_stiff_terms(&self.support, [x[0], x[1]], [x[2], x[3]], &x[OWN_STATES..], self.mass, [0, 1], [2, 3], out);
     }
 }
 
 impl RingBearing {
+    /// The support's friction terms on the race (states 0–3).
+    fn support_friction_terms(&self, x: &[f64], out: &mut Vec<StiffTerm>) {
+        let race = RaceStates { mass: self.mass, position: [0, 1], velocity: [2, 3], internal: OWN_STATES };
+        self.support.friction_stiff_terms([x[0], x[1]], [x[2], x[3]], &x[OWN_STATES..], &race, out);
+    }
+
     /// The race's and the housing's rates and the load on the shaft, with the
     /// shaft contact evaluated at `s`.
     #[inline(always)]

@@ -179,6 +179,7 @@ impl ShaftRaceContact {
             port_force: [-n[0], -n[1]],
             spin_torque: 0.0,
             rates: [(2, n[0] / race_mass), (3, n[1] / race_mass), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
+            rate_columns: [(0, 0.0); 2],
             saturation: None,
         });
         }
@@ -206,6 +207,7 @@ impl ShaftRaceContact {
             port_force: [-t[0], -t[1]],
             spin_torque: -r_r,
             rates: [(2, t[0] / race_mass), (3, t[1] / race_mass), (4, r_b / race_inertia), (0, 0.0), (0, 0.0), (0, 0.0)],
+            rate_columns: [(0, 0.0); 2],
             saturation: (!normal_share).then_some(law),
         });
     }

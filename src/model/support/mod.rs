@@ -14,6 +14,8 @@ pub use linear_mount::LinearMount;
 pub use oring::OringMount;
 pub use sfd::{FilmSolver, SqueezeFilmDamper};
 
+use crate::model::component::StiffTerm;
+
 /// What the housing does to the race at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SupportReaction {
@@ -69,6 +71,28 @@ pub trait SupportLaw {
     fn stiffness_jacobian(&self, _u: [f64; 2], _v: [f64; 2], _x: &[f64]) -> Option<[[f64; 2]; 2]> {
         None
     }
+    /// Dense columns of the internal states' rates that the support's
+    /// friction terms combine, as (first internal state, values); see
+    /// [`crate::model::component::Component::rate_columns`]. Default: none.
+    fn rate_columns(&self) -> Vec<(usize, Vec<f64>)> {
+        Vec::new()
+    }
+    /// Appends the friction forces of the support's own contacts as stiff
+    /// terms with their law, in the bearing's numbering `race`, for an
+    /// integrator that holds their stuck slips (a wavy spring at eq. 63's
+    /// ε_f = 1e4: a 1 g contact node's slip relaxes at ~1e8 1/s). Default: none.
+    fn friction_stiff_terms(&self, _u: [f64; 2], _v: [f64; 2], _x: &[f64], _race: &RaceStates, _out: &mut Vec<StiffTerm>) {}
+}
+
+/// Where a support's race and internal states sit among its bearing's states.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaceStates {
+    /// Mass of the race the support carries, kg.
+    pub mass: f64,
+    pub position: [usize; 2],
+    pub velocity: [usize; 2],
+    /// Index of the support's first internal state.
+    pub internal: usize,
 }
 
 /// The support's stiff damping as rank-one terms on the race's velocity
@@ -83,7 +107,7 @@ pub fn damping_stiff_terms(
     race_mass: f64,
     position: [usize; 2],
     velocity: [usize; 2],
-    out: &mut Vec<crate::model::component::StiffTerm>,
+    out: &mut Vec<StiffTerm>,
 ) {
     let d = support.damping_jacobian(u, v, x);
     let k = support.stiffness_jacobian(u, v, x);
@@ -98,7 +122,7 @@ pub fn damping_stiff_terms(
         let mut unit = [0.0; 2];
         unit[k] = 1.0;
         let per_newton = reaction.acceleration(race_mass, unit);
-        out.push(crate::model::component::StiffTerm {
+        out.push(StiffTerm {
             d_states: [(velocity[0], d[k][0]), (velocity[1], d[k][1]), (position[0], kk[k][0]), (position[1], kk[k][1]), (0, 0.0), (0, 0.0)],
             rates: [(velocity[0], per_newton[0]), (velocity[1], per_newton[1]), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
             ..Default::default()
@@ -167,5 +191,11 @@ impl SupportLaw for Support {
     }
     fn stiffness_jacobian(&self, u: [f64; 2], v: [f64; 2], x: &[f64]) -> Option<[[f64; 2]; 2]> {
         self.law().stiffness_jacobian(u, v, x)
+    }
+    fn rate_columns(&self) -> Vec<(usize, Vec<f64>)> {
+        self.law().rate_columns()
+    }
+    fn friction_stiff_terms(&self, u: [f64; 2], v: [f64; 2], x: &[f64], race: &RaceStates, out: &mut Vec<StiffTerm>) {
+        self.law().friction_stiff_terms(u, v, x, race, out)
     }
 }

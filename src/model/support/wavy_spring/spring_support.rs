@@ -16,9 +16,10 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::model::component::{SlipSaturation, StiffTerm};
 use crate::model::contact::StribeckFriction;
 use crate::model::dense_rows::{DenseRows, axpy};
-use crate::model::support::{SupportLaw, SupportReaction};
+use crate::model::support::{RaceStates, SupportLaw, SupportReaction};
 
 use super::geometry::WavySpringGeometry;
 use super::structure::{NODE_DOFS, SpringStructure};
@@ -253,6 +254,59 @@ impl SupportLaw for WavySpring {
             }
         }
         SupportReaction::force(on_race)
+    }
+    /// Column j of M⁻¹ on the accelerations: what one newton on degree of freedom j does.
+    fn rate_columns(&self) -> Vec<(usize, Vec<f64>)> {
+        let n = self.n_dof();
+        (0..n).map(|j| (n, self.mass_inverse.column(j).iter().copied().collect())).collect()
+    }
+    /// One term per closed contact: its friction force `F = N μ(s)` (eq. 63)
+    /// with N frozen, gradient `N μ'(s) ∇s` over the slip alone (the normal
+    /// force's own stiffness stays explicit), effect `M⁻¹ t` on the strip and
+    /// `−t/m` on the race for a race contact, `−M⁻¹ t` for a housing contact
+    /// (whose friction opposes the node's slip `s = q̇·t`).
+    fn friction_stiff_terms(&self, u: [f64; 2], v: [f64; 2], x: &[f64], race: &RaceStates, out: &mut Vec<StiffTerm>) {
+        let n = self.n_dof();
+        let (q, qd) = x.split_at(n);
+        let at = |dof: usize| race.internal + n + dof;
+        for c in &self.race_contacts {
+            let (d, dd, slip) = self.race_gap(c, u, v, q, qd);
+            let normal = self.push(self.race_contact_stiffness, d, dd);
+            if normal <= 0.0 {
+                continue;
+            }
+            let law = SlipSaturation::new(self.friction, normal, slip);
+            let (sigma, t) = (law.slope(), c.tangent);
+            out.push(StiffTerm {
+                d_states: [
+                    (race.velocity[0], sigma * t[0]),
+                    (race.velocity[1], sigma * t[1]),
+                    (at(c.dofs[0]), -sigma * t[0]),
+                    (at(c.dofs[1]), -sigma * t[1]),
+                    (0, 0.0),
+                    (0, 0.0),
+                ],
+                rates: [(race.velocity[0], -t[0] / race.mass), (race.velocity[1], -t[1] / race.mass), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
+                rate_columns: [(c.dofs[0], t[0]), (c.dofs[1], t[1])],
+                saturation: Some(law),
+                ..StiffTerm::default()
+            });
+        }
+        for c in &self.housing_contacts {
+            let (d, dd, slip) = self.housing_gap(c, q, qd);
+            let normal = self.push(self.housing_stiffness, d, dd);
+            if normal <= 0.0 {
+                continue;
+            }
+            let law = SlipSaturation::new(self.friction, normal, slip);
+            let (sigma, t) = (law.slope(), c.tangent);
+            out.push(StiffTerm {
+                d_states: [(at(c.dofs[0]), sigma * t[0]), (at(c.dofs[1]), sigma * t[1]), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
+                rate_columns: [(c.dofs[0], -t[0]), (c.dofs[1], -t[1])],
+                saturation: Some(law),
+                ..StiffTerm::default()
+            });
+        }
     }
     /// Strain energy of the strip plus that of the closed contacts' springs.
     fn potential_energy(&self, u: [f64; 2], x: &[f64]) -> f64 {
