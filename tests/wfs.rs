@@ -80,6 +80,34 @@ fn a_drop_on_the_wavy_spring_runs() {
     assert!(sag < -1e-6 && sag > -5e-5, "race z {sag} m");
 }
 
+/// The spring's friction at eq. (63)'s ε_f = 1e4, held implicitly by the
+/// integrator (the default), gives the drop the explicit law gives, at a
+/// tenth of the steps: over the first impact (15 ms) the maximum deflection
+/// ratio agrees within a tenth of what ε_f = 100 moves it by (measured:
+/// 6e-5 against 0.018).
+#[test]
+fn the_springs_friction_held_implicitly_gives_the_explicit_laws_drop() {
+    let run = |sets: &[&str]| {
+        let dir = tempfile::tempdir().unwrap();
+        let mut cmd = catcher();
+        cmd.args(["simulate", CASE, "--quiet", "--set", "drop.duration_s=0.015"]);
+        for s in sets {
+            cmd.args(["--set", s]);
+        }
+        let out = cmd.arg("--out").arg(dir.path()).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+        (summary["max_deflection_ratio"].as_f64().unwrap(), summary["steps"].as_u64().unwrap())
+    };
+    let (implicit, implicit_steps) = run(&[]);
+    let (explicit, explicit_steps) = run(&["bearing.support.implicit_friction=false"]);
+    let (coarse, _) = run(&["bearing.support.epsilon_f_s_per_m=100"]);
+    eprintln!("deflection ratio: implicit {implicit} ({implicit_steps} steps), explicit {explicit} ({explicit_steps}), ε_f 100 {coarse}");
+    assert!((coarse - explicit).abs() > 5e-3, "ε_f 100 {coarse} against 1e4 {explicit}: the test would not tell them apart");
+    assert!((implicit - explicit).abs() < 0.1 * (coarse - explicit).abs(), "implicit {implicit} against explicit {explicit} (ε_f 100: {coarse})");
+    assert!(implicit_steps * 5 < explicit_steps, "{implicit_steps} steps against {explicit_steps}");
+}
+
 /// Section 4.5 takes μ_s = μ_d: a case that leaves `mu_static` out gets it,
 /// and a study varying `mu_dynamic` moves both.
 #[test]

@@ -723,6 +723,11 @@ pub struct WavySpringSpec {
     /// `guyan` (contact nodes only, eqs. 65–70) or `full` (the reference).
     #[serde(default)]
     pub reduction: ReductionSpec,
+    /// Whether the integrator holds the contacts' friction implicitly (the
+    /// default: at eq. 63's ε_f = 1e4 a contact node's slip relaxes at
+    /// ~1e8 1/s); `false` leaves it to the explicit part, the reference.
+    #[serde(default = "yes")]
+    pub implicit_friction: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -101,6 +101,10 @@ pub fn wavy_spring(s: &WavySpringSpec, f: &dyn Fn(&str) -> String, race_diameter
         non_negative(&f("support.alpha_k_s"), s.alpha_k_s)?,
         friction,
     )
+    .map(|mut spring| {
+        spring.implicit_friction = s.implicit_friction;
+        spring
+    })
     .map_err(|m| invalid("reduction", m))
 }
 

@@ -77,6 +77,9 @@ pub struct WavySpring {
     pub contact_damping: f64,
     /// Friction at both interfaces (μ_w).
     pub friction: StribeckFriction,
+    /// Whether the contacts' friction is handed to the integrator as stiff
+    /// terms ([`SupportLaw::friction_stiff_terms`]); otherwise it stays explicit.
+    pub implicit_friction: bool,
     /// Whether a dynamic degree of freedom is a rotation (for error scales).
     rotation: Vec<bool>,
     /// `M⁻¹ K` by rows, for the right-hand side's product.
@@ -136,6 +139,7 @@ impl WavySpring {
             housing_stiffness,
             contact_damping,
             friction,
+            implicit_friction: true,
             rotation,
         })
     }
@@ -266,6 +270,9 @@ impl SupportLaw for WavySpring {
     /// `−t/m` on the race for a race contact, `−M⁻¹ t` for a housing contact
     /// (whose friction opposes the node's slip `s = q̇·t`).
     fn friction_stiff_terms(&self, u: [f64; 2], v: [f64; 2], x: &[f64], race: &RaceStates, out: &mut Vec<StiffTerm>) {
+        if !self.implicit_friction {
+            return;
+        }
         let n = self.n_dof();
         let (q, qd) = x.split_at(n);
         let at = |dof: usize| race.internal + n + dof;
@@ -376,6 +383,67 @@ mod tests {
             work += dt / 6.0 * (p(f1, t) + 2.0 * p(f2, t + 0.5 * dt) + 2.0 * p(f3, t + 0.5 * dt) + p(f4, t + dt));
         }
         work
+    }
+
+    /// The friction terms are the friction part of the right-hand side's
+    /// Jacobian: for a small change δ of the slips (node and race velocities,
+    /// no contact damping, so the normal forces stay put), the strip's and the
+    /// race's accelerations change by `Σ_k u_k (v_k·δ)`, with u_k through the
+    /// columns of M⁻¹ and the race's 1/m, at both interfaces.
+    #[test]
+    fn the_friction_terms_are_the_friction_part_of_the_jacobian() {
+        let friction = StribeckFriction { mu_static: 0.3, mu_dynamic: 0.3, epsilon_f: 1e4, delta_f: 1.0 };
+        let s = WavySpring::new(WavySpringGeometry::table6(), Reduction::Guyan, 2e7, 5e8, 0.0, 0.0, friction).unwrap();
+        let n = s.n_dof();
+        let race = RaceStates { mass: 0.6, position: [0, 1], velocity: [2, 3], internal: 4 };
+        // Race pressed down 40 µm and moving; crests pushed 1 µm into the housing; slips in the arctan's knee.
+        let mut x = vec![0.0; 4 + 2 * n];
+        (x[1], x[2], x[3]) = (-4e-5, 3e-5, -1e-5);
+        for (k, c) in s.housing_contacts.iter().enumerate() {
+            for i in 0..2 {
+                x[4 + c.dofs[i]] = 1e-6 * c.normal[i];
+                x[4 + n + c.dofs[i]] = 4e-5 * (k as f64 * 0.9).sin() * c.tangent[i];
+            }
+        }
+        let rates = |x: &[f64]| {
+            let mut dx = vec![0.0; 2 * n];
+            let reaction = s.evaluate([x[0], x[1]], [x[2], x[3]], &x[4..], &mut dx);
+            let mut a = vec![reaction.force[0] / race.mass, reaction.force[1] / race.mass];
+            a.extend_from_slice(&dx[n..]);
+            a
+        };
+        let mut terms = Vec::new();
+        s.friction_stiff_terms([x[0], x[1]], [x[2], x[3]], &x[4..], &race, &mut terms);
+        let (closed_race, closed_housing) = s.contact_forces([x[0], x[1]], [x[2], x[3]], &x[4..]);
+        let count = |c: &[ContactForce]| c.iter().filter(|f| f.normal > 0.0).count();
+        assert!(count(&closed_race) >= 3 && count(&closed_housing) >= 3, "{} race, {} housing contacts closed", count(&closed_race), count(&closed_housing));
+        assert_eq!(terms.len(), count(&closed_race) + count(&closed_housing));
+        let mut delta = vec![0.0; x.len()];
+        (delta[2], delta[3]) = (2e-8, -1e-8);
+        for i in 0..n {
+            delta[4 + n + i] = 1e-8 * ((i as f64) * 1.3).cos();
+        }
+        let shifted: Vec<f64> = x.iter().zip(&delta).map(|(a, d)| a + d).collect();
+        let (a0, a1) = (rates(&x), rates(&shifted));
+        let mut predicted = vec![0.0; 2 + n];
+        for t in &terms {
+            let force: f64 = t.d_states.iter().map(|&(i, d)| d * delta[i]).sum();
+            for &(i, r) in &t.rates {
+                if r != 0.0 {
+                    predicted[i - 2] += r * force;
+                }
+            }
+            for &(j, a) in &t.rate_columns {
+                for (p, m) in predicted[2..].iter_mut().zip(s.mass_inverse.column(j).iter()) {
+                    *p += a * force * m;
+                }
+            }
+        }
+        let scale = predicted.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+        assert!(scale > 0.0);
+        for (i, (p, (b, a))) in predicted.iter().zip(a1.iter().zip(&a0)).enumerate() {
+            assert!((p - (b - a)).abs() < 1e-3 * scale, "row {i}: T δ {p:.6e} against Δf {:.6e}", b - a);
+        }
     }
 
     /// Frictionless, undamped: strain, contact and kinetic energy are
