@@ -47,8 +47,11 @@ pub struct LowRankJacobian {
     /// Whether some term's gradient uses shared column g (only those are dotted in `project`).
     v_shared_used: Vec<bool>,
     scratch: Vec<f64>,
-    /// Buffers of [`LowRankJacobian::coupling_into`].
+    /// Buffers of [`LowRankJacobian::coupling_into`]: its products, and the
+    /// shared columns some gradient uses with their place among them.
     coupling_work: Vec<f64>,
+    coupling_used: Vec<usize>,
+    coupling_position: Vec<usize>,
     shared_dots: Vec<f64>,
     shared_coefs: Vec<f64>,
     /// Each term's saturating law, if it has one (a friction force; see
@@ -382,13 +385,23 @@ impl LowRankJacobian {
             self.coupling_apart_into(c);
             return;
         }
+        // s·û_b + G β_b is needed only at the shared columns some gradient
+        // uses (a drop's: the rotor's rows, not a support's mass columns).
+        let (mut used, mut position) = (std::mem::take(&mut self.coupling_used), std::mem::take(&mut self.coupling_position));
+        used.clear();
+        position.clear();
+        position.resize(g, usize::MAX);
+        for (h, _) in self.v_shared_used.iter().enumerate().filter(|(_, u)| **u) {
+            position[h] = used.len();
+            used.push(h);
+        }
+        let nu = used.len();
         let mut work = std::mem::take(&mut self.coupling_work);
         work.clear();
-        work.resize(2 * r * g, 0.0);
-        // Per term, g values each: v̂_a·s and s·û_b + G β_b.
+        work.resize(r * g + r * nu, 0.0);
+        // Per term: v̂_a·s over the g columns, s·û_b + G β_b over the used ones.
         let (v_dots, u_dots) = work.split_at_mut(r * g);
         for k in 0..r {
-            let row = k * g..(k + 1) * g;
             for &(i, v) in self.v_col(k) {
                 for &(h, s) in self.covering(i) {
                     v_dots[k * g + h] += v * s;
@@ -396,12 +409,14 @@ impl LowRankJacobian {
             }
             for &(i, u) in self.u_col(k) {
                 for &(h, s) in self.covering(i) {
-                    u_dots[k * g + h] += u * s;
+                    if position[h] != usize::MAX {
+                        u_dots[k * nu + position[h]] += u * s;
+                    }
                 }
             }
             for &(h, b) in self.u_shared(k) {
-                for (gv, d) in u_dots[row.clone()].iter_mut().enumerate() {
-                    *d += self.gram[(gv, h)] * b;
+                for (d, gv) in u_dots[k * nu..(k + 1) * nu].iter_mut().zip(&used) {
+                    *d += self.gram[(*gv, h)] * b;
                 }
             }
         }
@@ -411,12 +426,12 @@ impl LowRankJacobian {
             for &(i, u) in self.u_col(b) {
                 scratch[i] += u;
             }
-            let u_dots_b = &u_dots[b * g..(b + 1) * g];
+            let u_dots_b = &u_dots[b * nu..(b + 1) * nu];
             for a in 0..r {
                 let sparse: f64 = self.v_col(a).iter().map(|&(i, v)| v * scratch[i]).sum();
                 let v_dots_a = &v_dots[a * g..(a + 1) * g];
                 let via_u: f64 = self.u_shared(b).iter().map(|&(h, beta)| v_dots_a[h] * beta).sum();
-                let via_v: f64 = self.v_shared(a).iter().map(|&(h, alpha)| alpha * u_dots_b[h]).sum();
+                let via_v: f64 = self.v_shared(a).iter().map(|&(h, alpha)| alpha * u_dots_b[position[h]]).sum();
                 c[(a, b)] = sparse + via_u + via_v;
             }
             for &(i, _) in self.u_col(b) {
@@ -425,6 +440,7 @@ impl LowRankJacobian {
         }
         self.scratch = scratch;
         self.coupling_work = work;
+        (self.coupling_used, self.coupling_position) = (used, position);
     }
 
     /// [`LowRankJacobian::coupling_into`] where no term's sparse part meets a
