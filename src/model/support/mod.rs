@@ -87,8 +87,11 @@ pub trait SupportLaw {
 /// Where a support's race and internal states sit among its bearing's states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RaceStates {
-    /// Mass of the race the support carries, kg.
+    /// Mass of the race the support carries, kg: a term's rate on the race
+    /// is 1/mass per newton, so a support that adds mass to the race (eq. 55)
+    /// would have to fold its `(m I + M_a)⁻¹` in.
     pub mass: f64,
+    /// Indices of the race's displacement [y, z] and velocity [ẏ, ż].
     pub position: [usize; 2],
     pub velocity: [usize; 2],
     /// Index of the support's first internal state.
