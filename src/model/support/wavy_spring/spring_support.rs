@@ -168,6 +168,13 @@ impl WavySpring {
         if compression > 0.0 { (stiffness * compression + self.contact_damping * rate).max(0.0) } else { 0.0 }
     }
 
+    /// The friction law of a contact at (compression, its rate, slip), with
+    /// its normal force frozen; `None` while the contact is open.
+    fn closed_law(&self, stiffness: f64, (d, dd, slip): (f64, f64, f64)) -> Option<SlipSaturation> {
+        let normal = self.push(stiffness, d, dd);
+        (normal > 0.0).then(|| SlipSaturation::new(self.friction, normal, slip))
+    }
+
     /// Force of race contact `c` on its node: pushes only, friction on the
     /// slip of the race surface past the node (eqs. 61–63).
     fn race_contact(&self, c: &NodeContact, u: [f64; 2], v: [f64; 2], q: &[f64], qd: &[f64]) -> ContactForce {
@@ -277,12 +284,7 @@ impl SupportLaw for WavySpring {
         let (q, qd) = x.split_at(n);
         let at = |dof: usize| race.internal + n + dof;
         for c in &self.race_contacts {
-            let (d, dd, slip) = self.race_gap(c, u, v, q, qd);
-            let normal = self.push(self.race_contact_stiffness, d, dd);
-            if normal <= 0.0 {
-                continue;
-            }
-            let law = SlipSaturation::new(self.friction, normal, slip);
+            let Some(law) = self.closed_law(self.race_contact_stiffness, self.race_gap(c, u, v, q, qd)) else { continue };
             let (sigma, t) = (law.slope(), c.tangent);
             out.push(StiffTerm {
                 d_states: [
@@ -300,12 +302,7 @@ impl SupportLaw for WavySpring {
             });
         }
         for c in &self.housing_contacts {
-            let (d, dd, slip) = self.housing_gap(c, q, qd);
-            let normal = self.push(self.housing_stiffness, d, dd);
-            if normal <= 0.0 {
-                continue;
-            }
-            let law = SlipSaturation::new(self.friction, normal, slip);
+            let Some(law) = self.closed_law(self.housing_stiffness, self.housing_gap(c, q, qd)) else { continue };
             let (sigma, t) = (law.slope(), c.tangent);
             out.push(StiffTerm {
                 d_states: [(at(c.dofs[0]), sigma * t[0]), (at(c.dofs[1]), sigma * t[1]), (0, 0.0), (0, 0.0), (0, 0.0), (0, 0.0)],
