@@ -88,7 +88,8 @@ impl Component for RingBearing {
     }
 
     fn coupling_stiff_terms(&self, port: &RotorPort, x: &[f64], out: &mut Vec<StiffTerm>) {
-        // Of the terms `stiff_terms` builds only the shaft contact's reach the rotor.
+        // Of the terms `stiff_terms` builds the shaft contact's reach the
+        // rotor; the support's friction terms are the others an IMEX step takes implicitly.
         self.shaft.coupling_stiff_terms(port, x, self.mass, self.spin_inertia, out);
         self.support_friction_terms(x, out);
     }
