@@ -82,9 +82,6 @@ pub struct WavySpring {
     pub implicit_friction: bool,
     /// Whether a dynamic degree of freedom is a rotation (for error scales).
     rotation: Vec<bool>,
-    /// The strip's lowest elastic natural frequency with its contacts
-    /// closed, rad/s: its velocities' error scale is their displacements' times this.
-    ringing_frequency: f64,
     /// `M⁻¹ K` by rows, for the right-hand side's product.
     mass_inverse_stiffness_rows: DenseRows,
 }
@@ -127,7 +124,7 @@ impl WavySpring {
             NodeContact { node, dofs: position(node), normal, tangent: [-normal[1], normal[0]] }
         };
         let mass_inverse_stiffness = &mass_inverse * &stiffness;
-        let mut spring = Self {
+        Ok(Self {
             mass_inverse_stiffness_rows: DenseRows::from_dense(&mass_inverse_stiffness),
             race_contacts: race_nodes.iter().map(|&n| contact(n)).collect(),
             housing_contacts: housing_nodes.iter().map(|&n| contact(n)).collect(),
@@ -144,13 +141,7 @@ impl WavySpring {
             friction,
             implicit_friction: true,
             rotation,
-            ringing_frequency: 0.0,
-        };
-        let omega = spring.supported_frequencies();
-        let highest = omega.last().copied().unwrap_or(0.0);
-        // The strip's rotation round the housing is held by friction alone: a zero mode.
-        spring.ringing_frequency = omega.into_iter().find(|&w| w > 1e-6 * highest).ok_or("the spring has no elastic mode")?;
-        Ok(spring)
+        })
     }
 
     /// Dynamic degrees of freedom.
@@ -220,16 +211,11 @@ impl SupportLaw for WavySpring {
     }
     fn state_scales(&self, scale: &mut [f64]) {
         let n = self.n_dof();
-        // A velocity error δv in a mode at ω stands for a displacement error
-        // δv/ω: scaled by the lowest elastic frequency, it counts at least as
-        // much as that displacement in every mode (as the balls' scale uses
-        // their contact's ringing, `BallBearing::ball_ringing_frequency`).
-        // A scale of 100 s⁻¹ instead held the step to the strip's ringing at
-        // 3× the steps, with the same drop (docs/validation.md).
         for i in 0..n {
+            // The strip's µm ringing does not set the drop's accuracy (docs/validation.md).
             let s = if self.rotation[i] { 1e-2 } else { 1e-4 };
             scale[i] = s;
-            scale[n + i] = self.ringing_frequency * s;
+            scale[n + i] = 100.0 * s;
         }
     }
     fn evaluate(&self, u: [f64; 2], v: [f64; 2], x: &[f64], dx: &mut [f64]) -> SupportReaction {
@@ -349,25 +335,6 @@ impl SupportLaw for WavySpring {
 }
 
 impl WavySpring {
-    /// Natural frequencies of the strip held by all its contacts closed
-    /// (race and housing normal stiffnesses added at the contact nodes),
-    /// ascending, rad/s: `K_c φ = ω² M φ`, through M's Cholesky factor.
-    pub fn supported_frequencies(&self) -> Vec<f64> {
-        let mut k = self.stiffness.clone();
-        for (c, stiffness) in self.race_contacts.iter().map(|c| (c, self.race_contact_stiffness)).chain(self.housing_contacts.iter().map(|c| (c, self.housing_stiffness))) {
-            for a in 0..2 {
-                for b in 0..2 {
-                    k[(c.dofs[a], c.dofs[b])] += stiffness * c.normal[a] * c.normal[b];
-                }
-            }
-        }
-        let l_inv = self.mass.clone().cholesky().expect("M is positive definite (checked at construction)").l().try_inverse().expect("a Cholesky factor is invertible");
-        let symmetric = &l_inv * k * l_inv.transpose();
-        let mut omega: Vec<f64> = symmetric.symmetric_eigenvalues().iter().map(|&l| l.max(0.0).sqrt()).collect();
-        omega.sort_by(f64::total_cmp);
-        omega
-    }
-
     /// Kinetic energy of the strip, ½ q̇ᵀ M q̇, J.
     pub fn kinetic_energy(&self, x: &[f64]) -> f64 {
         let n = self.n_dof();
@@ -530,41 +497,5 @@ mod tests {
         let work0 = integrate(&s0, &mut x0, u, dt, (span / dt) as usize);
         let stored0 = s0.potential_energy(uf, &x0) + s0.kinetic_energy(&x0);
         assert!((work0 - stored0).abs() < 0.02 * work0.abs().max(stored0), "frictionless: work {work0:.4e} vs stored {stored0:.4e}");
-    }
-
-    /// The supported frequencies solve `K_c φ = ω² M φ`: counted by
-    /// Sylvester's inertia of `K_c − σ M` (no Cholesky), just below the
-    /// lowest elastic frequency one mode (the strip's rotation round the
-    /// housing, held by friction alone) lies under σ, just above it two.
-    /// Guyan's frequencies are Rayleigh–Ritz bounds on the full model's.
-    #[test]
-    fn the_supported_frequencies_solve_the_closed_strips_eigenproblem() {
-        let closed_stiffness = |s: &WavySpring| {
-            let mut k = s.stiffness.clone();
-            for (c, stiffness) in s.race_contacts.iter().map(|c| (c, s.race_contact_stiffness)).chain(s.housing_contacts.iter().map(|c| (c, s.housing_stiffness))) {
-                for a in 0..2 {
-                    for b in 0..2 {
-                        k[(c.dofs[a], c.dofs[b])] += stiffness * c.normal[a] * c.normal[b];
-                    }
-                }
-            }
-            k
-        };
-        let below = |s: &WavySpring, omega: f64| {
-            let shifted = closed_stiffness(s) - s.mass.clone() * (omega * omega);
-            shifted.symmetric_eigenvalues().iter().filter(|&&l| l < 0.0).count()
-        };
-        let mut lowest = Vec::new();
-        for reduction in [Reduction::Guyan, Reduction::Full] {
-            let s = spring(0.3, reduction);
-            let omega = s.supported_frequencies();
-            assert_eq!(omega.len(), s.n_dof());
-            assert!(omega[0] < 1e-6 * omega[omega.len() - 1], "{reduction:?}: the rigid rotation at {} rad/s", omega[0]);
-            assert_eq!(s.ringing_frequency, omega[1]);
-            assert_eq!(below(&s, 0.99 * omega[1]), 1, "{reduction:?}: one mode under 0.99 ω₁ = {}", 0.99 * omega[1]);
-            assert_eq!(below(&s, 1.01 * omega[1]), 2, "{reduction:?}: two modes under 1.01 ω₁");
-            lowest.push(omega[1]);
-        }
-        assert!(lowest[0] >= lowest[1], "Guyan's ω₁ {} below the full model's {}", lowest[0], lowest[1]);
     }
 }
